@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because PCL's CMake config pulls VTK, which needs it.
+project(quadsag VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+include(CTest)  # provides BUILD_TESTING (ON by default)
+option(QUADSAG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(QUADSAG_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(QUADSAG_BENCHMARKS "Build the Google Benchmark targets" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+option(BUILD_SHARED_LIBS "Build shared libraries" ON)
+include(GNUInstallDirs)
+# Installed binaries find the installed libraries.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+include(QuadsagHelpers)
+include(QuadsagDependencies)
+
+add_subdirectory(lcmtypes)
+add_subdirectory(libs)
+add_subdirectory(sim)
+add_subdirectory(procs)
+add_subdirectory(tools)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+
+include(QuadsagPackage)
