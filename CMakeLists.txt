@@ -22,6 +22,7 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(QuadsagHelpers)
 include(QuadsagDependencies)
+include(QuadsagSubdirs)
 
 add_subdirectory(lcmtypes)
 add_subdirectory(libs)

@@ -1,1 +1,1 @@
-# procs
+quadsag_add_subdirectories()

@@ -1,1 +1,1 @@
-# sim
+# The ODE simulator lands with issue 4.

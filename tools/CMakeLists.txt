@@ -1,1 +1,1 @@
-# tools
+quadsag_add_subdirectories()
