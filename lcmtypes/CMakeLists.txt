@@ -17,7 +17,8 @@ add_custom_target(quadsag_lcmtypes_gen DEPENDS ${headers})
 
 add_library(quadsag_lcmtypes INTERFACE)
 add_dependencies(quadsag_lcmtypes quadsag_lcmtypes_gen)
-target_include_directories(quadsag_lcmtypes INTERFACE
+# SYSTEM: lcm-gen output is not ours to keep warning-free.
+target_include_directories(quadsag_lcmtypes SYSTEM INTERFACE
   $<BUILD_INTERFACE:${gen_dir}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(quadsag_lcmtypes INTERFACE PkgConfig::LCM)
 set_target_properties(quadsag_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
