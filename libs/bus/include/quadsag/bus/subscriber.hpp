@@ -1,0 +1,86 @@
+#pragma once
+// Typed subscriber: decodes into a message it owns (no allocation for fixed-size types), runs the
+// message type's validation hook, counts rejects and decode errors, and keeps the latest valid
+// message with its receive time. An optional callback sees every valid message in order.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/counters.hpp"
+#include "quadsag/bus/validate.hpp"
+
+namespace quadsag::bus {
+
+template <class Msg>
+class Subscriber final : public CountedChannel {
+ public:
+  using Callback = std::function<void(const Msg&)>;
+  using Validator = bool (*)(const Msg&, std::string*);
+
+  // `queue_capacity`: messages LCM may buffer for this subscriber between two Handle() calls;
+  // LCM drops the newest beyond it (its default of 30 is too small for 1 kHz state).
+  Subscriber(Bus& bus, std::string channel, int queue_capacity = 200, Callback callback = {},
+             Validator validator = [](const Msg& m, std::string* why) { return Validate(m, why); })
+      : bus_(bus),
+        channel_(std::move(channel)),
+        callback_(std::move(callback)),
+        validator_(validator) {
+    subscription_ = bus_.lcm().subscribe(channel_, &Subscriber::OnRaw, this);
+    if (subscription_ != nullptr) subscription_->setQueueCapacity(queue_capacity);
+  }
+  ~Subscriber() override {
+    if (subscription_ != nullptr) bus_.lcm().unsubscribe(subscription_);
+  }
+  Subscriber(const Subscriber&) = delete;
+  Subscriber& operator=(const Subscriber&) = delete;
+
+  bool ok() const { return subscription_ != nullptr; }
+  bool has_message() const { return counters_.messages > 0; }
+  // The latest valid message (default-constructed before the first).
+  const Msg& latest() const { return latest_; }
+  // Receive time (LCM's receive timestamp, wall clock microseconds) of the latest valid message.
+  int64_t latest_receive_utime() const { return latest_receive_utime_; }
+  // True once per new valid message since the last call.
+  bool TakeNew() {
+    const bool fresh = counters_.messages != taken_;
+    taken_ = counters_.messages;
+    return fresh;
+  }
+
+  const std::string& channel() const override { return channel_; }
+  const ChannelCounters& counters() const override { return counters_; }
+  const std::string& last_error() const override { return last_error_; }
+
+ private:
+  void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+    if (scratch_.decode(rbuf->data, 0, rbuf->data_size) < 0) {
+      ++counters_.decode_errors;
+      last_error_ = "cannot decode " + std::to_string(rbuf->data_size) + " bytes as " +
+                    Msg::getTypeName();
+      return;
+    }
+    if (validator_ != nullptr && !validator_(scratch_, &last_error_)) {
+      ++counters_.rejected;
+      return;
+    }
+    std::swap(latest_, scratch_);  // no copy; scratch_ keeps its capacity for the next decode
+    latest_receive_utime_ = rbuf->recv_utime;
+    ++counters_.messages;
+    if (callback_) callback_(latest_);
+  }
+
+  Bus& bus_;
+  std::string channel_;
+  Callback callback_;
+  Validator validator_;
+  lcm::Subscription* subscription_ = nullptr;
+  Msg scratch_{};
+  Msg latest_{};
+  int64_t latest_receive_utime_ = 0;
+  uint64_t taken_ = 0;
+  ChannelCounters counters_;
+  std::string last_error_;
+};
+
+}  // namespace quadsag::bus
