@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <vector>
 
 #include "quadsag/bus/publisher.hpp"
@@ -162,6 +165,50 @@ TEST(BusUrl, BadUrlIsAClearError) {
   std::string error;
   EXPECT_EQ(Bus::Open("nosuchprovider://x", &error), nullptr);
   EXPECT_EQ(error, "cannot open the LCM bus at 'nosuchprovider://x'");
+}
+
+}  // namespace
+}  // namespace quadsag::bus
+
+// Counts C++ heap allocations in this test binary (LCM's own C buffers are not ours to count).
+namespace {
+std::atomic<int64_t> g_allocations{0};
+}
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size)) return p;
+  throw std::bad_alloc();
+}
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // our new is malloc, so free is right
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace quadsag::bus {
+namespace {
+
+TEST(BusAllocation, SteadyStatePublishAndReceiveOfFixedSizeMessagesDoNotAllocate) {
+  auto bus = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus, nullptr);
+  int64_t last = 0;
+  Subscriber<robot_state_t> sub(*bus, "ROBOT_STATE", 200,
+                                [&](const robot_state_t& m) { last = m.utime; });
+  Publisher<robot_state_t> pub(*bus, "ROBOT_STATE");
+  Publisher<leg_command_t> cmd_pub(*bus, "LEG_COMMAND");
+  robot_state_t state = samples::RobotState();
+  const leg_command_t cmd = samples::LegCommand();
+  ASSERT_TRUE(pub.Publish(state));  // warm-up
+  bus->HandleAvailable();
+  const int64_t before = g_allocations.load();
+  for (int i = 0; i < 100; ++i) {
+    state.utime = 1000 * i;
+    ASSERT_TRUE(pub.Publish(state));
+    ASSERT_TRUE(cmd_pub.Publish(cmd));
+    bus->HandleAvailable();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(last, 99000);
 }
 
 }  // namespace
