@@ -1,1 +1,2 @@
-# The ODE simulator lands with issue 4.
+# The simulator: scenario files (sim/scenario), the ODE world (sim/world) and the process (sim/app).
+quadsag_add_subdirectories()
