@@ -33,6 +33,8 @@ namespace {
 constexpr const char* kDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
 constexpr std::size_t kMaxLineBytes = 64 * 1024;  // longer lines are split, never buffered
 constexpr double kLoggerStopTimeoutS = 5.0;
+// Messages the last processes sent just before exiting are still in flight to the recorder.
+constexpr double kLoggerSettleS = 0.3;
 constexpr double kReapTimeoutS = 5.0;  // after SIGKILL, how long to wait for the kernel
 
 double NowS() {
@@ -160,9 +162,7 @@ class Runner {
   double start_time_ = 0;
   bool shutting_down_ = false;
   bool failed_ = false;
-  bool stop_requests_ = false;
-  bool logger_stopping_ = false;
-  double logger_sigint_time_ = 0;
+  double last_exit_time_ = 0;  // of a graph process
   std::string child_path_;
 };
 
@@ -407,6 +407,7 @@ void Runner::OnExit(int i, int status) {
   Event("exit", p, "pid=" + std::to_string(p.pid) + " status=" + std::to_string(status));
   const std::string how = DescribeStatus(status);
   p.pid = -1;
+  if (!p.is_logger) last_exit_time_ = now;
   if (shutting_down_ || p.is_logger) {
     Log("'" + p.spec.name + "' stopped (" + how + ")");
     p.state = State::kDone;
@@ -539,11 +540,12 @@ void Runner::StopStep(double now) {
   // The recorder goes last, gently: killed hard it loses the tail of the log.
   if (logger_ >= 0 && !AnyRunning(false)) {
     Proc& l = procs_[logger_];
-    if (l.pid > 0 && l.sigint_time < 0) {
+    if (l.pid > 0 && l.sigint_time < 0 && now - last_exit_time_ >= kLoggerSettleS) {
       kill(-l.pid, SIGINT);
       l.sigint_time = now;
       Event("sigint", l, "pid=" + std::to_string(l.pid));
-    } else if (l.pid > 0 && !l.sigkilled && now - l.sigint_time >= kLoggerStopTimeoutS) {
+    } else if (l.pid > 0 && l.sigint_time >= 0 && !l.sigkilled &&
+               now - l.sigint_time >= kLoggerStopTimeoutS) {
       Log("lcm-logger did not stop within " + Seconds(kLoggerStopTimeoutS) +
           ": SIGKILL (the log may miss its tail)");
       kill(-l.pid, SIGKILL);
@@ -603,6 +605,7 @@ double Runner::NextDeadline(double now) const {
       next = std::min(next, p.sigint_time + graph_.shutdown_grace_s);
   }
   if (options_.duration_s) next = std::min(next, start_time_ + *options_.duration_s);
+  if (shutting_down_ && logger_ >= 0) next = std::min(next, last_exit_time_ + kLoggerSettleS);
   return std::max(next, now);
 }
 
