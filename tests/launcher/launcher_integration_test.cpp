@@ -96,8 +96,10 @@ class LauncherTest : public ::testing::Test {
   }
 
   void StartFile(const std::string& file, std::vector<std::string> flags) {
-    std::vector<std::string> args = {QUADSAG_LAUNCH, file,     "--isolated=strict",
-                                     "--run-dir",    run_dir_, "--no-color"};
+    std::vector<std::string> args = prefix_;
+    for (const std::string& a : {std::string(QUADSAG_LAUNCH), file, isolation_,
+                                 std::string("--run-dir"), run_dir_, std::string("--no-color")})
+      args.push_back(a);
     args.insert(args.end(), flags.begin(), flags.end());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -108,7 +110,7 @@ class LauncherTest : public ::testing::Test {
     if (launcher_ == 0) {
       std::freopen(out.c_str(), "a", stdout);
       std::freopen(out.c_str(), "a", stderr);
-      execv(argv[0], argv.data());
+      execvp(argv[0], argv.data());
       _exit(127);
     }
   }
@@ -163,6 +165,8 @@ class LauncherTest : public ::testing::Test {
   std::string Output() const { return ReadText(dir_ + "/launcher.out"); }
 
   std::string dir_, run_dir_;
+  std::vector<std::string> prefix_;  // a wrapper command the launcher runs under
+  std::string isolation_ = "--isolated=strict";
   pid_t launcher_ = -1;
 };
 
@@ -410,6 +414,42 @@ processes:
   const double ready_remote = First("ready", "remote");
   EXPECT_GE(ready_remote - First("start", "stand_in"), 0.95);
   EXPECT_GT(First("start", "user"), ready_remote);
+}
+
+TEST_F(LauncherTest, FallsBackLoudlyWhenNoNamespaceCanBeMade) {
+  // A throwaway user namespace where network namespaces are forbidden (its own limit set to 0)
+  // stands for a locked-down container. memq:// keeps this run off every network.
+  if (std::system("unshare --user --map-root-user true 2>/dev/null") != 0)
+    GTEST_SKIP() << "user namespaces are not available here";
+  prefix_ = {"unshare",
+             "--user",
+             "--map-root-user",
+             "bash",
+             "-c",
+             "echo 0 > /proc/sys/user/max_net_namespaces && echo 0 > "
+             "/proc/sys/user/max_user_namespaces && exec \"$0\" \"$@\""};
+  isolation_ = "--isolated";
+  Start(R"(name: fallback
+processes:
+  - {name: a, command: [NODE, --name, a]}
+)",
+        {"--lcm-url", "memq://", "--duration", "1"});
+  int status = Wait(15);
+  EXPECT_TRUE(ExitedWith(status, 0)) << status << "\n" << Output();
+  EXPECT_NE(Output().find("WARNING: --isolated: cannot create a network namespace"),
+            std::string::npos)
+      << Output();
+  EXPECT_EQ(Find("start", "a").size(), 1u);
+
+  isolation_ = "--isolated=strict";  // strict refuses instead
+  run_dir_ = dir_ + "/run-strict";
+  Start("name: fallback\nprocesses:\n  - {name: a, command: [NODE, --name, a]}\n",
+        {"--lcm-url", "memq://", "--duration", "1"});
+  status = Wait(15);
+  EXPECT_TRUE(ExitedWith(status, 2)) << status << "\n" << Output();
+  EXPECT_NE(Output().find("--isolated=strict: cannot create a network namespace"),
+            std::string::npos)
+      << Output();
 }
 
 TEST_F(LauncherTest, DemoGraphRuns) {

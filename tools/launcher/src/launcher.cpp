@@ -569,8 +569,26 @@ void Runner::Step(double now) {
     Proc& p = procs_[i];
     if (p.state == State::kWaiting) {
       bool deps_ready = true;
-      for (const auto& dep : p.spec.depends_on) deps_ready &= procs_[index_.at(dep)].ever_ready;
-      if (deps_ready) Start(i);
+      std::string dead_dep;
+      for (const auto& dep : p.spec.depends_on) {
+        const Proc& d = procs_[index_.at(dep)];
+        deps_ready &= d.ever_ready;
+        if (!d.ever_ready && (d.state == State::kFailed || d.state == State::kDone)) dead_dep = dep;
+      }
+      if (deps_ready) {
+        Start(i);
+      } else if (!dead_dep.empty()) {
+        // Its dependency ended without ever being ready: waiting longer cannot help.
+        Log("'" + p.spec.name + "' cannot start: its dependency '" + dead_dep +
+            "' ended without becoming ready");
+        Event("failed", p, "reason=dependency dependency=" + dead_dep);
+        p.state = State::kFailed;
+        if (p.spec.required) {
+          failed_ = true;
+          BeginShutdown("required process '" + p.spec.name + "' cannot start");
+          return;
+        }
+      }
     } else if (p.state == State::kBackoff && now >= p.restart_at) {
       Start(i);
     } else if (p.state == State::kStarting && p.spec.ready == "heartbeat" &&
