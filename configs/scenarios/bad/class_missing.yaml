@@ -1,0 +1,19 @@
+# Bad scenario for sim/scenario/test: A dynamic object without a class.
+name: class_missing
+seed: 1
+duration: 120
+robot: {base: {xyz: [0, 0, 0.60]}}
+target: {class: bottle}
+objects:
+  - name: bottle1
+    shape: cylinder
+    size: {radius: 0.035, length: 0.22}
+    mass: 0.4
+    color: [200, 30, 30]
+    pose: {xyz: [1.6, 0.8, 0.11]}
+  - name: bottle2
+    class: bottle
+    shape: sphere
+    size: {radius: 0.04}
+    mass: 0.1
+    pose: {xyz: [1.6, -0.8, 0.04]}

@@ -1,0 +1,14 @@
+# Bad scenario for sim/scenario/test: Infinity in a size (plain "inf"; .nan is in nan.yaml).
+name: inf
+seed: 1
+duration: 120
+robot: {base: {xyz: [0, 0, 0.60]}}
+target: {class: bottle}
+objects:
+  - name: bottle1
+    class: bottle
+    shape: cylinder
+    size: {radius: 0.035, length: inf}
+    mass: 0.4
+    color: [200, 30, 30]
+    pose: {xyz: [1.6, 0.8, 0.11]}

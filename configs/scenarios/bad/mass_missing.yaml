@@ -1,0 +1,13 @@
+# Bad scenario for sim/scenario/test: A dynamic object without a mass.
+name: mass_missing
+seed: 1
+duration: 120
+robot: {base: {xyz: [0, 0, 0.60]}}
+target: {class: bottle}
+objects:
+  - name: bottle1
+    class: bottle
+    shape: cylinder
+    size: {radius: 0.035, length: 0.22}
+    color: [200, 30, 30]
+    pose: {xyz: [1.6, 0.8, 0.11]}

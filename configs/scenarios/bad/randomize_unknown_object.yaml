@@ -1,0 +1,16 @@
+# Bad scenario for sim/scenario/test: A randomize key naming no object.
+name: randomize_unknown_object
+seed: 1
+duration: 120
+robot: {base: {xyz: [0, 0, 0.60]}}
+target: {class: bottle}
+objects:
+  - name: bottle1
+    class: bottle
+    shape: cylinder
+    size: {radius: 0.035, length: 0.22}
+    mass: 0.4
+    color: [200, 30, 30]
+    pose: {xyz: [1.6, 0.8, 0.11]}
+randomize:
+  bottle2.pose.xyz: [[1.0, -2.0, 0.11], [2.5, 2.0, 0.11]]
