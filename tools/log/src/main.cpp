@@ -287,7 +287,9 @@ int Export(const Options& options, const lcmreflect::TypeRegistry& registry) {
                             [&](const std::vector<Cell>& cells) { columns.Add(cells); });
     if (events > 0) {
       out.emplace(options.out_path);
-      CsvRowWriter writer(columns.Columns());
+      std::vector<std::string> names = columns.Columns();
+      if (names.empty()) names = {"log_utime", "channel"};  // no event decoded: header only
+      CsvRowWriter writer(std::move(names));
       out->Write(writer.Header());
       ForEachMessage(options, registry, nullptr, nullptr, [&](const std::vector<Cell>& cells) {
         out->Write(writer.Row(cells));
