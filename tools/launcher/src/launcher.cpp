@@ -717,7 +717,10 @@ int Runner::Run() {
       }
     }
     Reap();  // every pass: a SIGCHLD coalesced with another signal is never missed
-    if (fds[1].revents & POLLIN) lcm_.handleTimeout(0);
+    // Every datagram on the group wakes us, heartbeat or not: drain a batch per wake-up.
+    if (fds[1].revents & POLLIN)
+      for (int k = 0; k < 256 && lcm_.handleTimeout(0) > 0; ++k) {
+      }
     for (auto& s : streams_)
       if (s.fd >= 0) ReadStream(&s);
     std::erase_if(streams_, [](const Stream& s) { return s.fd < 0; });
