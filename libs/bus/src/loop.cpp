@@ -73,15 +73,17 @@ bool RobotClockScheduler::Due(int64_t utime) {
     ++restarts_;
   }
   last_us_ = utime;
+  // Ticks fall on multiples of the period (after an immediate first one), so a simulator in
+  // lockstep knows which states a controller answers.
+  const int64_t next_multiple = (utime / period_us_ + 1) * period_us_;
   if (!started_) {
     started_ = true;
-    next_us_ = utime + period_us_;
+    next_us_ = next_multiple;
     return true;
   }
   if (utime < next_us_) return false;
-  const int64_t behind = (utime - next_us_) / period_us_;
-  skipped_ += behind;
-  next_us_ += (behind + 1) * period_us_;
+  skipped_ += (utime - next_us_) / period_us_;
+  next_us_ = next_multiple;
   return true;
 }
 

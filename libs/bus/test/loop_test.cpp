@@ -56,7 +56,16 @@ TEST(RobotClockScheduler, SkipsMissedPeriodsAndRestartsWhenTimeGoesBack) {
   EXPECT_TRUE(sched.Due(1000));  // simulator reset
   EXPECT_EQ(sched.restarts(), 1);
   EXPECT_FALSE(sched.Due(2000));
-  EXPECT_TRUE(sched.Due(11000));
+  EXPECT_TRUE(sched.Due(10000));  // aligned to multiples of the period again
+}
+
+TEST(RobotClockScheduler, AlignsToMultiplesOfThePeriod) {
+  RobotClockScheduler sched(250.0);
+  EXPECT_TRUE(sched.Due(1000));  // first message
+  EXPECT_FALSE(sched.Due(3000));
+  EXPECT_TRUE(sched.Due(4000));
+  EXPECT_FALSE(sched.Due(7000));
+  EXPECT_TRUE(sched.Due(8000));
 }
 
 TEST(WallClockRate, PacesToTheRate) {

@@ -52,7 +52,8 @@ class LoopStats {
 };
 
 // Decides on message time when a loop of `rate_hz` is due: call Due(utime) for every ROBOT_STATE;
-// it returns true at most once per period. Time running backwards (a simulator reset, a log that
+// it returns true at the first message and then once per period, on multiples of the period
+// (a 250 Hz loop ticks at utime 0, 4000, 8000, ... us). Time running backwards (a simulator reset, a log that
 // starts over) restarts the schedule. Missed periods are skipped, not caught up, and counted.
 class RobotClockScheduler {
  public:
