@@ -159,6 +159,9 @@ TEST(Scenarios, EveryBadFileGivesItsExactMessage) {
       {"nan", "objects[0].pose.xyz[1]: expected a number, got '.nan' (line 14)"},
       {"overlap", "objects[1].pose: 'table' overlaps 'bottle1' (objects[0]) by 0.260 m (line 15)"},
       {"randomize_lo_gt_hi", "randomize.bottle1.pose.xyz: lo > hi for y (2 > -2) (line 16)"},
+      {"randomize_overlap",
+       "objects[1].pose: 'table' overlaps 'bottle1' (objects[0]) by 0.118 m with randomize seed 3 "
+       "(line 20)"},
       {"randomize_shape_mismatch",
        "randomize.robot.base.yaw[0]: expected a number, got a sequence (line 16)"},
       {"randomize_unknown_field",
@@ -203,6 +206,13 @@ TEST(Scenarios, EveryBadFileGivesItsExactMessage) {
   for (const auto& [stem, msg] : expected) EXPECT_TRUE(seen.count(stem)) << "missing bad/" << stem;
 }
 
+TEST(Scenarios, ASeedOverrideCanRescueARandomizedLayout) {
+  // bad/randomize_overlap.yaml fails with its own seed 3 only; seed 1 from the command line works.
+  const Scenario s = Load(kDir + "/bad/randomize_overlap.yaml", 1);
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_EQ(s.drawn_seed, std::optional<uint64_t>(1));
+}
+
 TEST(Scenarios, MissingFileAndSyntaxErrorsAreReported) {
   Scenario s;
   std::string error;
@@ -220,6 +230,12 @@ TEST(Scenarios, MissingFileAndSyntaxErrorsAreReported) {
 }
 
 // --- Defaults and extensions. -------------------------------------------------------------------
+
+TEST(Scenarios, ARandomizedFieldAppearsOnce) {
+  EXPECT_EQ(ErrorOf(Text(Bottle("[1.6, 0.8, 0.11]"),
+                         "randomize:\n  robot.base.yaw: [0, 1]\n  robot.base.yaw: [0, 2]\n")),
+            "t.yaml: randomize.robot.base.yaw: appears twice (line 9)");
+}
 
 TEST(Scenarios, DefaultsAreDocumentedValues) {
   Scenario s;
