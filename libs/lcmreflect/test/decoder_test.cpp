@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <limits>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -345,6 +346,36 @@ TEST(DecoderTest, ArraySizeOutOfRangeIsAnError) {
   std::vector<uint8_t> long_count = bytes;
   long_count[static_cast<size_t>(counter_offset) + 2] = 1;  // 260 names
   EXPECT_THROW(Decode(registry, long_count.data(), long_count.size()), DecodeError);
+}
+
+// Corrupted messages (random bytes overwritten, fingerprint kept) decode or fail with a
+// DecodeError; never a crash or an out-of-bounds read (run under QUADSAG_SANITIZE to see those).
+TEST(DecoderTest, CorruptedMessagesNeverCrash) {
+  const TypeRegistry registry = LoadProjectTypes();
+  const std::vector<std::vector<uint8_t>> messages = {
+      FilledBytes<detections_t>(), FilledBytes<heartbeat_t>(), FilledBytes<bt_status_t>(),
+      FilledBytes<sim_truth_t>(), FilledBytes<camera_frame_t>()};
+  std::mt19937 random(12345);
+  int errors = 0;
+  int decoded = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<uint8_t> bytes = messages[static_cast<size_t>(trial) % messages.size()];
+    const int flips = 1 + static_cast<int>(random() % 4);
+    for (int k = 0; k < flips; ++k) {
+      const size_t at = 8 + random() % (bytes.size() - 8);
+      bytes[at] = static_cast<uint8_t>(random());
+    }
+    bytes.resize(bytes.size() - random() % 3);
+    try {
+      const DecodedMessage message = Decode(registry, bytes.data(), bytes.size());
+      EXPECT_LE(message.bytes_used, bytes.size());
+      ++decoded;
+    } catch (const DecodeError&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 0);
+  EXPECT_GT(decoded, 0);
 }
 
 TEST(DecoderTest, ValueTextRoundTripsFloatingPoint) {
