@@ -1,0 +1,51 @@
+#pragma once
+// Keeps one target across frames (the thesis' rule): among detections of the requested class,
+// the first frame picks the most confident; afterwards the detection whose centre is nearest to
+// the track's last centre, within a gate, continues the track. A track with no detection in its
+// gate for `lost_after_frames` frames is lost, and the next detection starts a new track id.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadsag/perception/config.hpp"
+#include "quadsag/perception/types.hpp"
+
+namespace quadsag::perception {
+
+struct TrackResult {
+  bool seen = false;  // the target is in this frame's detections, at `index`
+  int index = -1;
+  bool tracking = false;      // a track exists (seen now or within the last frames)
+  int64_t track_id = -1;      // -1 before the first track
+  int frames_since_seen = 0;  // 0 when seen in this frame
+  bool lost_this_frame = false;
+};
+
+class TargetTracker {
+ public:
+  explicit TargetTracker(TrackerConfig config, std::string target_class = "");
+
+  // Switching class ends the current track (a new id starts with the next detection).
+  void SetTargetClass(const std::string& target_class);
+  const std::string& target_class() const { return target_class_; }
+  void Reset();
+
+  TrackResult Update(const std::vector<Detection>& detections);
+
+  const TrackerConfig& config() const { return config_; }
+
+ private:
+  int MostConfident(const std::vector<Detection>& detections) const;
+  int NearestInGate(const std::vector<Detection>& detections) const;
+
+  TrackerConfig config_;
+  std::string target_class_;
+  bool tracking_ = false;
+  int64_t track_id_ = -1;
+  int64_t next_track_id_ = 1;
+  int frames_since_seen_ = 0;
+  double last_u_ = 0;
+  double last_v_ = 0;
+};
+
+}  // namespace quadsag::perception
