@@ -144,8 +144,9 @@ class Runner {
   bool AnyRunning(bool include_logger) const;
   void KillStrays();
   double NextDeadline(double now) const;
-  void OnHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
-                   const heartbeat_t* msg);
+  // Through the C API: LCM 1.3.1's C++ member-handler template trips UBSan.
+  static void OnHeartbeatData(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
+  void OnHeartbeat(const heartbeat_t& msg);
   std::vector<std::string> ChildEnv(const Proc& p) const;
 
   const Graph& graph_;
@@ -220,7 +221,7 @@ bool Runner::Setup() {
     Log("cannot open the LCM bus at '" + options_.lcm_url + "'");
     return false;
   }
-  lcm_.subscribe("HEARTBEAT", &Runner::OnHeartbeat, this);
+  lcm_subscribe(lcm_.getUnderlyingLCM(), "HEARTBEAT", &Runner::OnHeartbeatData, this);
 
   const char* path = std::getenv("PATH");
   child_path_ = options_.self_dir + (path && *path ? std::string(":") + path : "");
@@ -390,8 +391,14 @@ void Runner::MarkReady(int i, const std::string& via) {
   Event("ready", p, "via=" + via);
 }
 
-void Runner::OnHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const heartbeat_t* msg) {
-  const auto it = index_.find(msg->process);
+void Runner::OnHeartbeatData(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+  heartbeat_t msg;
+  if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) return;  // not ours to judge: skip
+  static_cast<Runner*>(self)->OnHeartbeat(msg);
+}
+
+void Runner::OnHeartbeat(const heartbeat_t& msg) {
+  const auto it = index_.find(msg.process);
   if (it == index_.end()) return;
   Proc& p = procs_[it->second];
   if (p.state == State::kStarting && p.spec.ready == "heartbeat")
