@@ -585,6 +585,9 @@ bool World::Load(const SceneSpec& scene, std::string* error) {
   w.forces.clear();
   dJointGroupEmpty(w.contacts);
 
+  // QuickStep reorders constraints with ODE's global random generator: reseed it so the same
+  // scene and commands give the same trajectory, run after run.
+  dRandSetSeed(0);
   scene_ = scene;
   w.objects.reserve(scene.objects.size());
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {

@@ -141,6 +141,9 @@ class World {
   bool arm_damping() const { return arm_damping_; }
   int64_t leg_watchdog_trips() const { return leg_watchdog_trips_; }
   int64_t arm_watchdog_trips() const { return arm_watchdog_trips_; }
+  // For heartbeat counters that read the value in place.
+  const int64_t& leg_watchdog_trips_ref() const { return leg_watchdog_trips_; }
+  const int64_t& arm_watchdog_trips_ref() const { return arm_watchdog_trips_; }
   const WorldOptions& options() const { return options_; }
   const model::RobotModel& model() const { return model_; }
   const SceneSpec& scene() const { return scene_; }

@@ -1,0 +1,177 @@
+#include "quadsag/simnode/sim_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/publisher.hpp"
+#include "quadsag/bus/subscriber.hpp"
+
+namespace quadsag::simnode {
+namespace {
+
+model::RobotDescription Robot() {
+  model::RobotDescription d;
+  std::string error;
+  EXPECT_TRUE(model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &d,
+                                          &error))
+      << error;
+  return d;
+}
+
+SimNodeOptions Options() {
+  SimNodeOptions o;
+  std::string error;
+  EXPECT_TRUE(LoadSimNodeOptions(QUADSAG_SOURCE_DIR "/configs/sim/sim.yaml", &o, &error)) << error;
+  return o;
+}
+
+// A stand-in for the controllers, answering every state inside the simulator's own Handle()
+// (memq delivers in the caller's thread): joint PD at the home posture.
+class HoldController {
+ public:
+  HoldController(bus::Bus& bus, const model::RobotModel& model, int64_t stop_after_us = INT64_MAX)
+      : model_(model),
+        stop_after_us_(stop_after_us),
+        legs_(bus, bus::channels::kLegCommand),
+        arm_(bus, bus::channels::kArmCommand),
+        state_(bus, bus::channels::kRobotState, 200,
+               [this](const robot_state_t& s) { OnState(s); }) {}
+  int answered = 0;
+
+ private:
+  void OnState(const robot_state_t& s) {
+    if (s.utime >= stop_after_us_) return;
+    const auto home = model_.home_leg_q();
+    if (s.utime % 4000 == 0) {
+      leg_command_t c{};
+      c.utime = s.utime;
+      for (int i = 0; i < 12; ++i) c.q_des[i] = home[i], c.kp[i] = 400, c.kd[i] = 26;
+      legs_.Publish(c);
+    }
+    arm_command_t a{};
+    a.utime = s.utime;
+    for (int i = 0; i < 7; ++i) a.q_des[i] = model_.arm().home_q()[i], a.kp[i] = 60, a.kd[i] = 6;
+    arm_.Publish(a);
+    ++answered;
+  }
+  const model::RobotModel& model_;
+  int64_t stop_after_us_;
+  bus::Publisher<leg_command_t> legs_;
+  bus::Publisher<arm_command_t> arm_;
+  bus::Subscriber<robot_state_t> state_;
+};
+
+std::vector<sim_truth_t> RunOnce(double seconds) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.participants = {{"trunk_controller", "LEG_COMMAND", "period", 4},
+                    {"arm_controller", "ARM_COMMAND", "period", 1}};
+  o.lockstep_start_timeout_s = 0;
+  auto node = SimNode::Create(*bus, Robot(), o, &error);
+  EXPECT_NE(node, nullptr) << error;
+  EXPECT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/bottle_ground.yaml",
+                                     std::nullopt, &error))
+      << error;
+  HoldController controller(*bus, node->world().model());
+  std::vector<sim_truth_t> truths;
+  bus::Subscriber<sim_truth_t> truth(*bus, bus::channels::kSimTruth, 200,
+                                     [&](const sim_truth_t& t) { truths.push_back(t); });
+  node->Run(seconds);
+  bus->HandleAvailable();
+  EXPECT_EQ(node->counters().lockstep_timeouts, 0);
+  EXPECT_GT(controller.answered, 0);
+  return truths;
+}
+
+TEST(SimNode, LockstepRunsAreIdentical) {
+  const auto a = RunOnce(1.0);
+  const auto b = RunOnce(1.0);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(a.size(), 99u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].utime, b[i].utime);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(a[i].p_WB[k], b[i].p_WB[k]) << i;
+    for (int o = 0; o < a[i].num_objects; ++o)
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(a[i].objects[o].p_W[k], b[i].objects[o].p_W[k]);
+  }
+  EXPECT_FALSE(a.back().robot_fallen);
+  EXPECT_EQ(a.back().target_name, "bottle1");
+}
+
+TEST(SimNode, WatchdogPutsTheLegsIntoDampingWhenCommandsStop) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.participants.clear();
+  o.camera.enabled = false;
+  auto node = SimNode::Create(*bus, Robot(), o, &error);
+  ASSERT_NE(node, nullptr) << error;
+  ASSERT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/empty.yaml",
+                                     std::nullopt, &error))
+      << error;
+  HoldController controller(*bus, node->world().model(), /*stop_after_us=*/300000);
+  std::vector<std::pair<int64_t, int8_t>> modes;
+  bus::Subscriber<robot_state_t> state(*bus, bus::channels::kRobotState, 200,
+                                       [&](const robot_state_t& s) {
+                                         modes.emplace_back(s.utime, s.leg_mode);
+                                       });
+  node->Run(0.5);
+  bus->HandleAvailable();
+  // Commanded while commands flow, damping once the last one is older than 50 ms.
+  int64_t first_damping = -1;
+  for (const auto& [t, m] : modes)
+    if (t > 100000 && m == robot_state_t::MODE_DAMPING && first_damping < 0) first_damping = t;
+  EXPECT_GT(first_damping, 300000);
+  EXPECT_LE(first_damping, 300000 + 52000);
+  EXPECT_EQ(node->world().leg_watchdog_trips(), 1);
+  EXPECT_EQ(node->world().arm_watchdog_trips(), 1);
+  EXPECT_TRUE(node->world().leg_damping());
+}
+
+TEST(SimNode, PublishesCameraFramesAtTheirRateWithIntrinsics) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.participants.clear();
+  auto node = SimNode::Create(*bus, Robot(), o, &error);
+  ASSERT_NE(node, nullptr) << error;
+  ASSERT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/bottle_ground.yaml",
+                                     std::nullopt, &error));
+  HoldController controller(*bus, node->world().model());
+  std::vector<int64_t> stamps;
+  bus::Subscriber<camera_frame_t> frames(*bus, bus::channels::kCamera, 50,
+                                         [&](const camera_frame_t& f) {
+                                           stamps.push_back(f.utime);
+                                         });
+  node->Run(1.0);
+  bus->HandleAvailable();
+  ASSERT_EQ(stamps.size(), 15u);  // 15 Hz
+  EXPECT_EQ(frames.counters().rejected, 0u);
+  const camera_frame_t& f = frames.latest();
+  EXPECT_EQ(f.color_intrinsics.width, 424);
+  EXPECT_DOUBLE_EQ(f.color_intrinsics.fx, 314.625);
+  int valid_depth = 0;
+  for (int i = 0; i < f.depth_size / 2; ++i)
+    valid_depth += (f.depth[2 * i] | (f.depth[2 * i + 1] << 8)) != 0;
+  EXPECT_GT(valid_depth, f.depth_size / 2 / 8);  // the ground is in view
+}
+
+TEST(SimNode, BadConfigurationsAreRejected) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.camera.width = 333;
+  EXPECT_EQ(SimNode::Create(*bus, Robot(), o, &error), nullptr);
+  EXPECT_NE(error.find("camera: the wrist camera has no 333x240 mode"), std::string::npos)
+      << error;
+  o = Options();
+  o.participants = {{"detector", "DETECTIONS", "period", 1}};
+  EXPECT_EQ(SimNode::Create(*bus, Robot(), o, &error), nullptr);
+  EXPECT_EQ(error, "sim options: participants: detector answers DETECTIONS per frame (on: frame)");
+}
+
+}  // namespace
+}  // namespace quadsag::simnode
