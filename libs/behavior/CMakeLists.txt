@@ -6,7 +6,10 @@ quadsag_add_library(behavior
     src/factory.cpp
     src/tree.cpp
     src/tree_node.cpp
-    src/xml.cpp)
+    src/xml.cpp
+    src/sag/sag_nodes.cpp
+    src/sag/sag_supervisor.cpp
+  PUBLIC_DEPS quadsag::lcmtypes quadsag::config)
 
 # One test executable per topic: test/<topic>_test.cpp -> behavior_<topic>_test.
 file(GLOB behavior_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)

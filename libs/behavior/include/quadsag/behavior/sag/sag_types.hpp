@@ -1,0 +1,125 @@
+#pragma once
+// Inputs, outputs, options and shared state of the SAG (search-approach-grasp) supervisor.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "quadsag/arm_status_t.hpp"
+#include "quadsag/behavior/basic_types.hpp"
+#include "quadsag/behavior/tree_node.hpp"
+#include "quadsag/config/yaml_reader.hpp"
+#include "quadsag/detections_t.hpp"
+#include "quadsag/detector_target_t.hpp"
+#include "quadsag/grasp_candidates_t.hpp"
+#include "quadsag/grasp_request_t.hpp"
+#include "quadsag/robot_state_t.hpp"
+#include "quadsag/sag_command_t.hpp"
+
+namespace quadsag::behavior::sag {
+
+// Search side of the circle and look-back units; values are sag_command_t.side.
+enum class Side : int8_t { kRight = -1, kLeft = 1 };
+
+enum class Phase : int8_t { kSearch, kApproach, kGrasp, kDone, kFailed };
+const char* ToString(Phase p);  // "search", "approach", "grasp", "done", "failed"
+
+struct SagOptions {
+  std::string target_class = "ball";   // searched and approached
+  std::string grasp_class;             // detected for the grasp; empty: target_class
+  double ee_object_distance = 0.60;    // m, end of the walk (thesis value)
+  double yaw_tolerance = 0.05;         // rad, alignment done below this ARM_STATUS.yaw_error
+  double detection_max_age_s = 0.3;    // a detection this old still counts as "detected"
+  double object_lost_timeout_s = 1.0;  // no fresh detection for this long: object lost
+  double grasp_reply_timeout_s = 5.0;
+  int max_grasps = 5;                    // top-K requested
+  int max_grasp_attempts = 3;            // candidates tried per grasp phase
+  int max_search_rotations = 2;          // base yaws by pi this many times, then not_found
+  int max_reacquisitions = 3;            // re-searches after the object was lost
+  double gripper_force = 20.0;           // N
+  double empty_gripper_opening = 0.004;  // m, gripper closed below this holds nothing
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("target_class", &target_class);
+    a->VisitOptional("grasp_class", &grasp_class);
+    a->VisitOptional("ee_object_distance", &ee_object_distance, config::Bounds{0.2, 2.0});
+    a->VisitOptional("yaw_tolerance", &yaw_tolerance, config::Bounds{1e-3, 0.5});
+    a->VisitOptional("detection_max_age_s", &detection_max_age_s, config::Bounds{0.01, 5.0});
+    a->VisitOptional("object_lost_timeout_s", &object_lost_timeout_s, config::Bounds{0.05, 30.0});
+    a->VisitOptional("grasp_reply_timeout_s", &grasp_reply_timeout_s, config::Bounds{0.1, 60.0});
+    a->VisitOptional("max_grasps", &max_grasps, config::Bounds{1, 16});
+    a->VisitOptional("max_grasp_attempts", &max_grasp_attempts, config::Bounds{1, 16});
+    a->VisitOptional("max_search_rotations", &max_search_rotations, config::Bounds{1, 20});
+    a->VisitOptional("max_reacquisitions", &max_reacquisitions, config::Bounds{1, 20});
+    a->VisitOptional("gripper_force", &gripper_force, config::Bounds{0.0, 200.0});
+    a->VisitOptional("empty_gripper_opening", &empty_gripper_opening, config::Bounds{0.0, 0.085});
+  }
+  bool IsValid(std::string* error) const;
+};
+
+inline constexpr int kMaxGrasps = 16;
+
+// The latest message of each input (null until one arrived). Step reads them, never keeps them.
+struct SagInputs {
+  const robot_state_t* robot_state = nullptr;
+  const arm_status_t* arm_status = nullptr;
+  const detections_t* detections = nullptr;
+  const grasp_candidates_t* grasp_candidates = nullptr;
+};
+
+struct SagOutputs {
+  sag_command_t command;  // every step
+  bool has_grasp_request = false;
+  grasp_request_t grasp_request;
+  bool has_detector_target = false;
+  detector_target_t detector_target;
+  Phase phase = Phase::kSearch;
+  NodeStatus root_status = NodeStatus::kIdle;
+  std::span<const Transition> transitions;  // valid until the next Step
+};
+
+// What the SAG nodes read (world) and write (outputs) during a tick.
+struct SagContext {
+  SagOptions options;
+  int64_t now_us = 0;
+  bool has_arm_status = false;
+  arm_status_t arm_status{};
+  // Detections of the class the detector currently tracks.
+  std::string detector_class;  // requested through DETECTOR_TARGET (reserved storage)
+  int64_t last_detection_utime = -1;
+  int64_t last_class_confirmed_us = -1;  // latest DETECTIONS reporting detector_class
+  int64_t last_seen_us = -1;             // frame time the target was last seen
+  Side last_seen_side = Side::kLeft;
+  // Grasp request / reply.
+  int64_t next_request_id = 1;
+  int64_t pending_request_id = 0;
+  bool reply_received = false;
+  bool reply_success = false;
+  std::array<grasp_t, kMaxGrasps> grasps{};
+  int num_grasps = 0;
+  int grasp_index = -1;
+  // Outputs under construction.
+  SagOutputs* out = nullptr;
+  Phase phase = Phase::kSearch;
+};
+
+}  // namespace quadsag::behavior::sag
+
+namespace quadsag::behavior {
+template <>
+struct Convert<sag::Side> {
+  static constexpr const char* kName = "Side";
+  static bool FromString(std::string_view text, sag::Side* out, std::string* error);
+  static std::string ToString(sag::Side s) { return s == sag::Side::kLeft ? "left" : "right"; }
+};
+}  // namespace quadsag::behavior
+
+namespace quadsag::behavior {
+template <>
+struct Convert<sag::Phase> {
+  static constexpr const char* kName = "Phase";
+  static bool FromString(std::string_view text, sag::Phase* out, std::string* error);
+  static std::string ToString(sag::Phase p) { return sag::ToString(p); }
+};
+}  // namespace quadsag::behavior

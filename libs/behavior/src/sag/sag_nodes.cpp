@@ -1,0 +1,383 @@
+#include "quadsag/behavior/sag/sag_nodes.hpp"
+
+#include <cmath>
+
+#include "quadsag/arm_command_t.hpp"
+#include "quadsag/base_command_t.hpp"
+
+namespace quadsag::behavior::sag {
+namespace {
+
+using Cmd = sag_command_t;
+constexpr int32_t kBaseShift = 16;
+// lcm-gen constants are anonymous enums; combine them as plain integers.
+constexpr int32_t Bit(int32_t b) {
+  return b;
+}  // ARM_STATUS.reached carries base bits << 16
+
+enum class Completion { kReached, kAtSideLimit, kYawAligned, kObjectGrasped };
+
+struct UnitSpec {
+  int32_t arm_units = 0;
+  int32_t base_units = 0;
+  int32_t done_bits = 0;  // in ARM_STATUS.reached
+  Completion completion = Completion::kReached;
+  int8_t gait = base_command_t::GAIT_STAND;
+  int8_t gripper_mode = arm_command_t::GRIPPER_HOLD;
+  bool uses_grasp = false;
+  bool has_side = false;
+};
+
+class UnitAction : public StatefulActionNode {
+ public:
+  UnitAction(const NodeConfig& c, SagContext* ctx, UnitSpec spec)
+      : StatefulActionNode(c), ctx_(ctx), spec_(spec) {}
+
+ protected:
+  NodeStatus OnStart() override {
+    start_sequence_ = ctx_->out->command.sequence;
+    side_ = Side::kLeft;
+    if (spec_.has_side && !GetInput("side", &side_)) return NodeStatus::kFailure;
+    if (FindPort("yaw_tolerance") && !GetInput("yaw_tolerance", &yaw_tolerance_)) {
+      return NodeStatus::kFailure;
+    }
+    if (FindPort("ee_object_distance") && !GetInput("ee_object_distance", &distance_)) {
+      return NodeStatus::kFailure;
+    }
+    if (spec_.uses_grasp && (ctx_->grasp_index < 0 || ctx_->grasp_index >= ctx_->num_grasps)) {
+      return NodeStatus::kFailure;  // no grasp selected
+    }
+    Emit();
+    return NodeStatus::kRunning;
+  }
+
+  NodeStatus OnRunning() override {
+    const NodeStatus s = Evaluate();
+    if (s == NodeStatus::kRunning) Emit();
+    return s;
+  }
+
+  void OnHalted() override {}  // it stops contributing units from the next command on
+
+ private:
+  void Emit() {
+    Cmd& cmd = ctx_->out->command;
+    cmd.arm_units |= spec_.arm_units;
+    cmd.base_units |= spec_.base_units;
+    if (spec_.has_side) cmd.side = static_cast<int8_t>(side_);
+    if (spec_.gait == base_command_t::GAIT_TROT) cmd.gait = spec_.gait;
+    if (spec_.gripper_mode != arm_command_t::GRIPPER_HOLD) {
+      cmd.gripper_mode = spec_.gripper_mode;
+      cmd.gripper_force = ctx_->options.gripper_force;
+    }
+    if (spec_.base_units & Cmd::BASE_MOVE_FORWARD_DISTANCE) cmd.ee_object_distance = distance_;
+    if (spec_.uses_grasp) {
+      cmd.has_grasp = true;
+      cmd.grasp = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
+    }
+  }
+
+  NodeStatus Evaluate() const {
+    if (!ctx_->has_arm_status) return NodeStatus::kRunning;
+    const arm_status_t& st = ctx_->arm_status;
+    if (st.sag_sequence < start_sequence_) return NodeStatus::kRunning;  // not our command yet
+    const bool reached = (st.reached & spec_.done_bits) == spec_.done_bits;
+    switch (spec_.completion) {
+      case Completion::kReached:
+        return reached ? NodeStatus::kSuccess : NodeStatus::kRunning;
+      case Completion::kAtSideLimit:
+        return (side_ == Side::kLeft ? st.at_left_limit : st.at_right_limit) ? NodeStatus::kSuccess
+                                                                             : NodeStatus::kRunning;
+      case Completion::kYawAligned:
+        return (st.target_visible && std::abs(st.yaw_error) <= yaw_tolerance_ && reached)
+                   ? NodeStatus::kSuccess
+                   : NodeStatus::kRunning;
+      case Completion::kObjectGrasped:
+        if (st.object_in_gripper) return NodeStatus::kSuccess;
+        if (st.gripper_opening <= ctx_->options.empty_gripper_opening) {
+          return NodeStatus::kFailure;  // closed on nothing
+        }
+        return NodeStatus::kRunning;
+    }
+    return NodeStatus::kFailure;
+  }
+
+  SagContext* ctx_;
+  UnitSpec spec_;
+  int64_t start_sequence_ = 0;
+  Side side_ = Side::kLeft;
+  double yaw_tolerance_ = 0.05;
+  double distance_ = 0.60;
+};
+
+// SUCCESS while the target was seen within the last within_msec of robot time.
+class TargetVisible : public ConditionNode {
+ public:
+  TargetVisible(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<int>("within_msec", 300, "max age of the latest sighting")};
+  }
+
+ protected:
+  NodeStatus Check() override {
+    int within = 0;
+    if (!GetInput("within_msec", &within)) return NodeStatus::kFailure;
+    const bool seen =
+        ctx_->last_seen_us >= 0 && ctx_->now_us - ctx_->last_seen_us <= int64_t{within} * 1000;
+    return seen ? NodeStatus::kSuccess : NodeStatus::kFailure;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+class ObjectInGripper : public ConditionNode {
+ public:
+  ObjectInGripper(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() { return {}; }
+
+ protected:
+  NodeStatus Check() override {
+    return ctx_->has_arm_status && ctx_->arm_status.object_in_gripper ? NodeStatus::kSuccess
+                                                                      : NodeStatus::kFailure;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+class CheckBool : public ConditionNode {
+ public:
+  using ConditionNode::ConditionNode;
+  static PortList ProvidedPorts() {
+    return {InputPort<bool>("value"), InputPort<bool>("expected", true, "")};
+  }
+
+ protected:
+  NodeStatus Check() override {
+    bool v = false;
+    bool e = true;
+    if (!GetInput("value", &v) || !GetInput("expected", &e)) return NodeStatus::kFailure;
+    return v == e ? NodeStatus::kSuccess : NodeStatus::kFailure;
+  }
+};
+
+// Asks the detector for `class` (DETECTOR_TARGET, repeated every tick) until a DETECTIONS
+// message reports that class; immediate SUCCESS when it already does.
+class SetDetectorTarget : public StatefulActionNode {
+ public:
+  SetDetectorTarget(const NodeConfig& c, SagContext* ctx) : StatefulActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() { return {InputPort<std::string>("class", "object class")}; }
+
+ protected:
+  NodeStatus OnStart() override {
+    const std::string* cls = GetInputPtr<std::string>("class");
+    if (cls == nullptr || cls->empty()) return NodeStatus::kFailure;
+    if (ctx_->detector_class == *cls && ctx_->last_class_confirmed_us >= 0) {
+      return NodeStatus::kSuccess;
+    }
+    ctx_->detector_class.assign(cls->data(), cls->size());  // reserved: no allocation
+    ctx_->last_class_confirmed_us = -1;
+    start_us_ = ctx_->now_us;
+    Emit();
+    return NodeStatus::kRunning;
+  }
+  NodeStatus OnRunning() override {
+    if (ctx_->last_class_confirmed_us >= start_us_) return NodeStatus::kSuccess;
+    Emit();
+    return NodeStatus::kRunning;
+  }
+  void OnHalted() override {}
+
+ private:
+  void Emit() {
+    ctx_->out->has_detector_target = true;
+    ctx_->out->detector_target.utime = ctx_->now_us;
+    ctx_->out->detector_target.class_name.assign(ctx_->detector_class);
+  }
+  SagContext* ctx_;
+  int64_t start_us_ = 0;
+};
+
+// Sends one GRASP_REQUEST and waits for the GRASP_CANDIDATES with its request id; FAILURE on a
+// failure reply or an empty one (the timeout is a Timeout decorator in the tree).
+class RequestGrasps : public StatefulActionNode {
+ public:
+  RequestGrasps(const NodeConfig& c, SagContext* ctx) : StatefulActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<std::string>("class", "class to compute grasps for"),
+            InputPort<int>("max_grasps", 5, "top-K wanted")};
+  }
+
+ protected:
+  NodeStatus OnStart() override {
+    const std::string* cls = GetInputPtr<std::string>("class");
+    int max_grasps = 0;
+    if (cls == nullptr || !GetInput("max_grasps", &max_grasps) || max_grasps < 1) {
+      return NodeStatus::kFailure;
+    }
+    grasp_request_t& req = ctx_->out->grasp_request;
+    req.utime = ctx_->now_us;
+    req.request_id = ctx_->next_request_id++;
+    req.target_class.assign(cls->data(), cls->size());
+    req.frame_utime = 0;
+    req.use_box = false;
+    req.max_grasps = std::min(max_grasps, kMaxGrasps);
+    ctx_->out->has_grasp_request = true;
+    ctx_->pending_request_id = req.request_id;
+    ctx_->reply_received = false;
+    ctx_->num_grasps = 0;
+    ctx_->grasp_index = -1;
+    return NodeStatus::kRunning;
+  }
+  NodeStatus OnRunning() override {
+    if (!ctx_->reply_received) return NodeStatus::kRunning;
+    ctx_->pending_request_id = 0;
+    return ctx_->reply_success ? NodeStatus::kSuccess : NodeStatus::kFailure;
+  }
+  void OnHalted() override { ctx_->pending_request_id = 0; }
+
+ private:
+  SagContext* ctx_;
+};
+
+// Selects the next grasp candidate (best first); FAILURE when none is left.
+class NextGraspCandidate : public ActionNode {
+ public:
+  NextGraspCandidate(const NodeConfig& c, SagContext* ctx) : ActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {OutputPort<int>("index", "index of the selected candidate")};
+  }
+
+ protected:
+  NodeStatus Tick() override {
+    if (ctx_->grasp_index + 1 >= ctx_->num_grasps) return NodeStatus::kFailure;
+    ++ctx_->grasp_index;
+    SetOutput("index", ctx_->grasp_index);
+    return NodeStatus::kSuccess;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+// The search starts on the side where the target was last seen (left if never).
+class SearchSides : public ActionNode {
+ public:
+  SearchSides(const NodeConfig& c, SagContext* ctx) : ActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {OutputPort<Side>("first", "side searched first"),
+            OutputPort<Side>("second", "the other side")};
+  }
+
+ protected:
+  NodeStatus Tick() override {
+    const Side first = ctx_->last_seen_side;
+    SetOutput("first", first);
+    SetOutput("second", first == Side::kLeft ? Side::kRight : Side::kLeft);
+    return NodeStatus::kSuccess;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+// Marks the SAG phase reported on BT_STATUS while its child is ticked.
+class PhaseNode : public DecoratorNode {
+ public:
+  PhaseNode(const NodeConfig& c, SagContext* ctx) : DecoratorNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<Phase>("phase", "search, approach or grasp")};
+  }
+
+ protected:
+  NodeStatus Tick() override {
+    Phase p = Phase::kSearch;
+    if (!GetInput("phase", &p)) return NodeStatus::kFailure;
+    ctx_->phase = p;
+    const NodeStatus s = child_->ExecuteTick();
+    if (s != NodeStatus::kRunning) child_->HaltNode();
+    return s;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+PortList SidePort() {
+  return {InputPort<Side>("side", Side::kLeft, "left or right")};
+}
+
+}  // namespace
+
+void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
+  using AC = arm_command_t;
+  const int8_t kTrot = base_command_t::GAIT_TROT;
+  auto unit = [&](const std::string& id, UnitSpec spec, PortList ports) {
+    NodeManifest m{id, NodeKind::kAction, std::move(ports), 0, 0};
+    factory->RegisterBuilder(std::move(m),
+                             [ctx, spec](const NodeConfig& c) -> std::unique_ptr<TreeNode> {
+                               return std::make_unique<UnitAction>(c, ctx, spec);
+                             });
+  };
+  const int32_t kServo = Bit(Cmd::ARM_VISUAL_SERVOING);
+  unit("HomePosture",
+       {Bit(Cmd::ARM_HOME_POSTURE), 0, Bit(Cmd::ARM_HOME_POSTURE), Completion::kReached}, {});
+  unit("WristCircle",
+       {Bit(Cmd::ARM_WRIST_CIRCLE), 0, 0, Completion::kAtSideLimit, base_command_t::GAIT_STAND,
+        AC::GRIPPER_HOLD, false, true},
+       SidePort());
+  unit("LookBack",
+       {Bit(Cmd::ARM_EE_LOOK_BACK), 0, Bit(Cmd::ARM_EE_LOOK_BACK), Completion::kReached,
+        base_command_t::GAIT_STAND, AC::GRIPPER_HOLD, false, true},
+       SidePort());
+  unit("RotateBasePi",
+       {Bit(Cmd::ARM_HOME_POSTURE), Bit(Cmd::BASE_ROTATE_YAW_PI),
+        Bit(Cmd::BASE_ROTATE_YAW_PI) << kBaseShift, Completion::kReached, kTrot},
+       {});
+  unit("Align",
+       {Bit(Cmd::ARM_WRIST_POSITION) | kServo, Bit(Cmd::BASE_ROTATE_YAW_AS_EE),
+        Bit(Cmd::ARM_WRIST_POSITION), Completion::kYawAligned, kTrot},
+       {InputPort<double>("yaw_tolerance", 0.05, "rad, |ARM_STATUS.yaw_error| below this")});
+  unit("Walk",
+       {Bit(Cmd::ARM_WRIST_POSITION) | kServo,
+        Bit(Cmd::BASE_MOVE_FORWARD_DISTANCE) | Bit(Cmd::BASE_ROTATE_YAW_AS_EE),
+        Bit(Cmd::BASE_MOVE_FORWARD_DISTANCE) << kBaseShift, Completion::kReached, kTrot},
+       {InputPort<double>("ee_object_distance", 0.60, "m, end-effector to object in base xy")});
+  unit("WristAdjustHeight",
+       {Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT) | kServo, 0, Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT),
+        Completion::kReached, base_command_t::GAIT_STAND, AC::GRIPPER_OPEN, true},
+       {});
+  unit("MoveForwardGrasp",
+       {Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT) | kServo, Bit(Cmd::BASE_MOVE_FORWARD_GRASP),
+        Bit(Cmd::BASE_MOVE_FORWARD_GRASP) << kBaseShift, Completion::kReached, kTrot,
+        AC::GRIPPER_OPEN, true},
+       {});
+  unit("AdjustPitch",
+       {Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT) | kServo, Bit(Cmd::BASE_ADJUST_PITCH),
+        Bit(Cmd::BASE_ADJUST_PITCH) << kBaseShift, Completion::kReached, base_command_t::GAIT_STAND,
+        AC::GRIPPER_OPEN, true},
+       {});
+  unit("ReachGrasp",
+       {Bit(Cmd::ARM_GRASP_POSE), Bit(Cmd::BASE_ADJUST_PITCH), Bit(Cmd::ARM_GRASP_POSE),
+        Completion::kReached, base_command_t::GAIT_STAND, AC::GRIPPER_OPEN, true},
+       {});
+  unit("CloseGripper",
+       {Bit(Cmd::ARM_GRASP_POSE), Bit(Cmd::BASE_ADJUST_PITCH), 0, Completion::kObjectGrasped,
+        base_command_t::GAIT_STAND, AC::GRIPPER_CLOSE, true},
+       {});
+  unit("Lift",
+       {Bit(Cmd::ARM_HOME_POSTURE), 0, Bit(Cmd::ARM_HOME_POSTURE), Completion::kReached,
+        base_command_t::GAIT_STAND, AC::GRIPPER_CLOSE, false},
+       {});
+  factory->Register<TargetVisible>("TargetVisible", ctx);
+  factory->Register<ObjectInGripper>("ObjectInGripper", ctx);
+  factory->Register<CheckBool>("CheckBool");
+  factory->Register<SetDetectorTarget>("SetDetectorTarget", ctx);
+  factory->Register<RequestGrasps>("RequestGrasps", ctx);
+  factory->Register<NextGraspCandidate>("NextGraspCandidate", ctx);
+  factory->Register<SearchSides>("SearchSides", ctx);
+  factory->Register<PhaseNode>("Phase", ctx);
+}
+
+}  // namespace quadsag::behavior::sag
