@@ -26,7 +26,9 @@ class Subscriber final : public CountedChannel {
         channel_(std::move(channel)),
         callback_(std::move(callback)),
         validator_(validator) {
-    subscription_ = bus_.lcm().subscribe(channel_, &Subscriber::OnRaw, this);
+    // A plain function with a context pointer: LCM 1.3.1's member-function subscribe trips the
+    // sanitizers (misaligned member access in its handler wrapper).
+    subscription_ = bus_.lcm().subscribeFunction(channel_, &Subscriber::Trampoline, this);
     if (subscription_ != nullptr) subscription_->setQueueCapacity(queue_capacity);
   }
   ~Subscriber() override {
@@ -53,6 +55,10 @@ class Subscriber final : public CountedChannel {
   const std::string& last_error() const override { return last_error_; }
 
  private:
+  static void Trampoline(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                         Subscriber* self) {
+    self->OnRaw(rbuf, channel);
+  }
   void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
     if (scratch_.decode(rbuf->data, 0, rbuf->data_size) < 0) {
       ++counters_.decode_errors;
