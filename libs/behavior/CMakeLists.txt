@@ -17,3 +17,6 @@ foreach(src ${behavior_tests})
   get_filename_component(stem ${src} NAME_WE)
   quadsag_add_test(behavior_${stem} SOURCES ${src} DEPS quadsag::behavior)
 endforeach()
+
+quadsag_add_benchmark(behavior_tick_benchmark SOURCES benchmark/tick_benchmark.cpp
+  DEPS quadsag::behavior)
