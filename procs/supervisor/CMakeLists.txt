@@ -1,0 +1,9 @@
+add_library(quadsag_supervisor_node STATIC supervisor_node.cpp)
+target_include_directories(quadsag_supervisor_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadsag_supervisor_node PUBLIC quadsag::behavior quadsag::bus
+                      PRIVATE quadsag_warnings)
+set_target_properties(quadsag_supervisor_node PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+quadsag_add_executable(supervisor SOURCES main.cpp DEPS quadsag_supervisor_node quadsag::config)
+quadsag_add_test(supervisor_test SOURCES test/supervisor_node_test.cpp
+                 DEPS quadsag_supervisor_node)

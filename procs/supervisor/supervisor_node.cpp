@@ -1,0 +1,75 @@
+#include "supervisor_node.hpp"
+
+#include "quadsag/bus/channels.hpp"
+
+namespace quadsag::supervisor {
+
+namespace ch = bus::channels;
+
+SupervisorNode::SupervisorNode(bus::Bus& bus, std::unique_ptr<behavior::sag::SagSupervisor> sag,
+                               double rate_hz)
+    : bus_(bus),
+      sag_(std::move(sag)),
+      scheduler_(rate_hz),
+      stats_(1e6 / rate_hz),
+      arm_status_(bus, ch::kArmStatus),
+      detections_(bus, ch::kDetections),
+      grasp_candidates_(bus, ch::kGraspCandidates),
+      sag_command_(bus, ch::kSagCommand),
+      grasp_request_(bus, ch::kGraspRequest, 1024),
+      detector_target_(bus, ch::kDetectorTarget, 512),
+      bt_status_(bus, ch::kBtStatus, 64 * 1024),
+      heartbeat_(bus, "supervisor"),
+      robot_state_(bus, ch::kRobotState, 2000,
+                   [this](const robot_state_t& s) { OnRobotState(s); }) {
+  heartbeat_.Track(arm_status_);
+  heartbeat_.Track(detections_);
+  heartbeat_.Track(grasp_candidates_);
+  heartbeat_.Track(robot_state_);
+  heartbeat_.Track(sag_command_);
+  heartbeat_.Track(bt_status_);
+  heartbeat_.TrackLoop(&stats_);
+  heartbeat_.SetState(heartbeat_t::RUNNING);
+  bt_msg_.tree_id = sag_->tree().id();
+}
+
+void SupervisorNode::OnRobotState(const robot_state_t& state) {
+  if (!scheduler_.Due(state.utime)) return;
+  const bus::ComputeTimer timer;
+  behavior::sag::SagInputs in;
+  in.robot_state = &state;
+  in.arm_status = arm_status_.has_message() ? &arm_status_.latest() : nullptr;
+  in.detections = detections_.has_message() ? &detections_.latest() : nullptr;
+  in.grasp_candidates = grasp_candidates_.has_message() ? &grasp_candidates_.latest() : nullptr;
+  const behavior::sag::SagOutputs& out = sag_->Step(in, state.utime);
+  sag_command_.Publish(out.command);
+  if (out.has_grasp_request) grasp_request_.Publish(out.grasp_request);
+  if (out.has_detector_target) detector_target_.Publish(out.detector_target);
+  if (!out.transitions.empty() || state.utime - last_bt_status_utime_ >= 1'000'000) {
+    PublishBtStatus(out, state.utime);
+  }
+  ++ticks_;
+  stats_.Record(state.utime, timer.ElapsedUs());
+  heartbeat_.Update(state.utime);
+}
+
+void SupervisorNode::PublishBtStatus(const behavior::sag::SagOutputs& out, int64_t utime) {
+  last_bt_status_utime_ = utime;
+  bt_msg_.utime = utime;
+  bt_msg_.tick = sag_->tree().tick_count();
+  bt_msg_.phase = behavior::sag::ToString(out.phase);
+  bt_msg_.root_status = static_cast<int8_t>(out.root_status);
+  bt_msg_.num_transitions = static_cast<int32_t>(out.transitions.size());
+  bt_msg_.transitions.resize(out.transitions.size());
+  for (std::size_t i = 0; i < out.transitions.size(); ++i) {
+    const behavior::Transition& t = out.transitions[i];
+    bt_transition_t& m = bt_msg_.transitions[i];
+    m.node_uid = t.uid;
+    m.node_path = sag_->tree().node(t.uid).path();
+    m.previous = static_cast<int8_t>(t.previous);
+    m.current = static_cast<int8_t>(t.current);
+  }
+  bt_status_.Publish(bt_msg_);
+}
+
+}  // namespace quadsag::supervisor

@@ -1,0 +1,56 @@
+#pragma once
+// The supervisor process shell: decodes the inputs, calls SagSupervisor::Step at 50 Hz on the
+// robot clock (ROBOT_STATE utime) and encodes SAG_COMMAND, GRASP_REQUEST, DETECTOR_TARGET,
+// BT_STATUS and HEARTBEAT.
+#include <memory>
+#include <string>
+
+#include "quadsag/arm_status_t.hpp"
+#include "quadsag/behavior/sag/sag_supervisor.hpp"
+#include "quadsag/bt_status_t.hpp"
+#include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/heartbeat.hpp"
+#include "quadsag/bus/loop.hpp"
+#include "quadsag/bus/publisher.hpp"
+#include "quadsag/bus/subscriber.hpp"
+#include "quadsag/detections_t.hpp"
+#include "quadsag/detector_target_t.hpp"
+#include "quadsag/grasp_candidates_t.hpp"
+#include "quadsag/grasp_request_t.hpp"
+#include "quadsag/robot_state_t.hpp"
+#include "quadsag/sag_command_t.hpp"
+
+namespace quadsag::supervisor {
+
+class SupervisorNode {
+ public:
+  SupervisorNode(bus::Bus& bus, std::unique_ptr<behavior::sag::SagSupervisor> sag,
+                 double rate_hz = 50.0);
+
+  int64_t ticks() const { return ticks_; }
+  bool finished() const { return sag_->finished(); }
+  const behavior::sag::SagSupervisor& sag() const { return *sag_; }
+
+ private:
+  void OnRobotState(const robot_state_t& state);
+  void PublishBtStatus(const behavior::sag::SagOutputs& out, int64_t utime);
+
+  bus::Bus& bus_;
+  std::unique_ptr<behavior::sag::SagSupervisor> sag_;
+  bus::RobotClockScheduler scheduler_;
+  bus::LoopStats stats_;
+  bus::Subscriber<arm_status_t> arm_status_;
+  bus::Subscriber<detections_t> detections_;
+  bus::Subscriber<grasp_candidates_t> grasp_candidates_;
+  bus::Publisher<sag_command_t> sag_command_;
+  bus::Publisher<grasp_request_t> grasp_request_;
+  bus::Publisher<detector_target_t> detector_target_;
+  bus::Publisher<bt_status_t> bt_status_;
+  bus::HeartbeatPublisher heartbeat_;
+  bus::Subscriber<robot_state_t> robot_state_;  // last: its callback uses everything above
+  bt_status_t bt_msg_{};
+  int64_t ticks_ = 0;
+  int64_t last_bt_status_utime_ = 0;
+};
+
+}  // namespace quadsag::supervisor
