@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "supervisor: target '%s', tree %s, bus %s\n", options.target_class.c_str(),
                tree_file.c_str(), bus->url().c_str());
   while (!g_stop && (max_ticks < 0 || node.ticks() < max_ticks)) {
-    if (bus->Handle(100) < 0) {
+    // A signal interrupts the wait (EINTR): that is a stop, not an error.
+    if (bus->Handle(100) < 0 && !g_stop) {
       std::fprintf(stderr, "supervisor: LCM error\n");
       return 1;
     }
