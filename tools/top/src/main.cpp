@@ -103,15 +103,20 @@ class BusMonitor {
   BusMonitor(const lcmreflect::TypeRegistry& registry, const Options& options, int64_t start_us)
       : registry_(registry), channels_(options.window_s, start_us) {}
 
-  void Handle(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+  // Through the C API: the C++ wrapper's untyped-subscription template trips UBSan's vptr
+  // check (-fsanitize=undefined) on LCM 1.3.1.
+  static void OnRawMessage(const lcm_recv_buf_t* buffer, const char* channel, void* user) {
+    static_cast<BusMonitor*>(user)->Handle(buffer->data, buffer->data_size, channel);
+  }
+
+  void Handle(const void* data, size_t size, const char* channel) {
     const int64_t now_us = MonotonicMicros();
-    const size_t size = buffer->data_size;
     uint64_t fingerprint = 0;
     std::string type_name = "(too short)";
-    if (lcmreflect::PeekFingerprint(buffer->data, size, &fingerprint)) {
+    if (lcmreflect::PeekFingerprint(data, size, &fingerprint)) {
       type_name = TypeName(fingerprint);
       if (fingerprint == static_cast<uint64_t>(heartbeat_t::getHash())) {
-        OnHeartbeat(buffer->data, size, now_us);
+        OnHeartbeat(data, size, now_us);
       }
     }
     channels_.OnMessage(channel, type_name, size, now_us);
@@ -177,9 +182,11 @@ int Run(const Options& options) {
   }
   const int64_t start_us = MonotonicMicros();
   BusMonitor monitor(registry, options, start_us);
-  lcm::Subscription* subscription = lcm.subscribe(".*", &BusMonitor::Handle, &monitor);
+  lcm_subscription_t* subscription =
+      lcm_subscribe(lcm.getUnderlyingLCM(), ".*", &BusMonitor::OnRawMessage, &monitor);
+  if (subscription == nullptr) throw std::runtime_error("cannot subscribe to all channels");
   // A kHz channel between two refreshes must not overflow LCM's default 30-message queue.
-  subscription->setQueueCapacity(10000);
+  lcm_subscription_set_queue_capacity(subscription, 10000);
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
