@@ -54,8 +54,12 @@ function(quadsag_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main quadsag_warnings)
   target_compile_definitions(${name} PRIVATE
     QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QUADSAG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+  # An empty LABELS value would be dropped and shift TIMEOUT into its place.
+  set(props TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_LABELS)
+    list(APPEND props LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ${props})
 endfunction()
 
 # quadsag_add_benchmark(<name> SOURCES ... [DEPS ...]) -- only with QUADSAG_BENCHMARKS=ON.
