@@ -74,6 +74,10 @@ std::optional<Eigen::Isometry3d> LookAt(const Eigen::Vector3d& eye, const Eigen:
     return std::nullopt;
   }
   const Eigen::Vector3d forward = target - eye;
+  if (!forward.allFinite() || forward.stableNorm() > 1e150) {
+    Fail(error, "LookAt: eye and target are too far apart");
+    return std::nullopt;
+  }
   if (forward.norm() < 1e-9) {
     Fail(error, "LookAt: eye and target coincide");
     return std::nullopt;
@@ -81,11 +85,12 @@ std::optional<Eigen::Isometry3d> LookAt(const Eigen::Vector3d& eye, const Eigen:
   const Eigen::Vector3d z_C = forward.normalized();
   const Eigen::Vector3d right = z_C.cross(up);
   // sin(angle between up and the view direction) below ~1e-6: the roll is undefined.
-  if (up.norm() < 1e-9 || right.norm() < 1e-6 * up.norm()) {
-    Fail(error, "LookAt: up is zero or parallel to the view direction");
+  if (up.stableNorm() < 1e-9 || up.stableNorm() > 1e150 ||
+      right.stableNorm() < 1e-6 * up.stableNorm()) {
+    Fail(error, "LookAt: up is zero, huge or parallel to the view direction");
     return std::nullopt;
   }
-  const Eigen::Vector3d x_C = right.normalized();
+  const Eigen::Vector3d x_C = right.stableNormalized();
   const Eigen::Vector3d y_C = z_C.cross(x_C);  // points "down" in the image
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   X_WC.linear().col(0) = x_C;

@@ -51,12 +51,16 @@ void DiscSlopeBounds(double a, double z, double radius, double* lo, double* hi) 
   *hi = (hi_angle >= kHalfPi || hi_angle <= -kHalfPi) ? kInf : std::tan(hi_angle);
 }
 
-// Pixels whose centres may fall in [lo, hi] (normalised), with a one-pixel safety margin.
+// Pixels whose centres may fall in [lo, hi] (normalised), with a one-pixel safety margin. A NaN
+// bound (from absurdly far poses overflowing) widens to the image edge instead of reaching the
+// int cast.
 void SlopesToPixels(double lo, double hi, double focal, double centre, int size, int* first,
                     int* last) {
   const double limit = static_cast<double>(size);
-  const double p_lo = std::clamp(focal * lo + centre, -1.0, limit);
-  const double p_hi = std::clamp(focal * hi + centre, -1.0, limit);
+  double p_lo = focal * lo + centre;
+  double p_hi = focal * hi + centre;
+  p_lo = p_lo > -1.0 ? std::min(p_lo, limit) : -1.0;
+  p_hi = p_hi < limit ? std::max(p_hi, -1.0) : limit;
   *first = std::max(0, static_cast<int>(std::floor(p_lo)));
   *last = std::min(size - 1, static_cast<int>(std::ceil(p_hi)));
 }
@@ -105,14 +109,15 @@ Vec3 BoundingHalfSizes(const Shape& shape) {
 // t is the depth z in the optical frame. Each hitter returns the nearest t in [t_min, t_max) and
 // the unit outward normal there.
 
-// Smallest root of a t^2 + 2 b t + c = 0 in [t_min, t_max).
+// Smallest root of a t^2 + 2 b t + c = 0 in [t_min, t_max). Range checks throughout are written
+// so that NaN (from overflowing, absurd poses) fails them: no NaN ever reaches the z-buffer.
 inline bool QuadraticRoot(double a, double b, double c, double t_min, double t_max, double* t) {
   const double discriminant = b * b - a * c;
   if (discriminant < 0.0) return false;
   const double s = std::sqrt(discriminant);
   double root = (-b - s) / a;
   if (root < t_min) root = (-b + s) / a;  // origin inside (only when the near plane cuts it)
-  if (root < t_min || root >= t_max) return false;
+  if (!(root >= t_min && root < t_max)) return false;
   *t = root;
   return true;
 }
@@ -159,7 +164,7 @@ struct BoxHitter {
       root = t_exit;
       axis = exit_axis;
     }
-    if (root >= t_max || axis < 0) return false;
+    if (!(root >= t_min && root < t_max) || axis < 0) return false;
     *t = root;
     *n = Vec3::Zero();
     (*n)[axis] = d[axis] > 0.0 ? -1.0 : 1.0;  // the face the ray meets, facing the ray
@@ -179,7 +184,7 @@ inline bool HitCylinderSide(const Vec3& o, const Vec3& d, double c_side, double 
   if (discriminant < 0.0) return false;
   const double s = std::sqrt(discriminant);
   for (const double root : {(-b - s) / a, (-b + s) / a}) {
-    if (root < t_min || root >= *best) continue;
+    if (!(root >= t_min && root < *best)) continue;
     const Vec3 p = o + root * d;
     if (std::abs(p.z()) > half_length) continue;
     *best = root;
@@ -202,7 +207,7 @@ struct CylinderHitter {
     if (d.z() != 0.0) {
       for (const double cap_z : {-half_length, half_length}) {
         const double root = (cap_z - o.z()) / d.z();
-        if (root < t_min || root >= best) continue;
+        if (!(root >= t_min && root < best)) continue;
         const double px = o.x() + root * d.x();
         const double py = o.y() + root * d.y();
         if (px * px + py * py > radius_squared) continue;
@@ -279,6 +284,19 @@ struct DrawContext {
   int32_t id;
 };
 
+// floor() for the checker pattern, without the libm call; huge values (meaningless for a
+// pattern anyway) are clamped so the cast stays defined.
+inline int64_t FastFloor(double value) {
+  value = std::clamp(value, -1e15, 1e15);
+  const auto truncated = static_cast<int64_t>(value);
+  return truncated - (value < static_cast<double>(truncated) ? 1 : 0);
+}
+
+// Probability in [0, 1] as a threshold on a uniform 32-bit draw (1 -> always).
+uint64_t ProbabilityThreshold(double probability) {
+  return static_cast<uint64_t>(probability * 4294967296.0);
+}
+
 inline uint8_t ToByte(float value) {
   return static_cast<uint8_t>(std::min(255.0f, value + 0.5f));  // value >= 0
 }
@@ -328,15 +346,14 @@ void RasterizePlane(const Vec3& o, double checker_size, const DrawContext& ctx,
       const double dz = row.z() + ctx.xs[u] * ctx.c0.z();
       if (dz == 0.0) continue;
       const double t = -o.z() / dz;
-      if (t < ctx.near_clip || t >= std::min(ctx.far_clip, static_cast<double>(ctx.z[i]))) {
+      if (!(t >= ctx.near_clip && t < std::min(ctx.far_clip, static_cast<double>(ctx.z[i])))) {
         continue;
       }
       const float* color = ctx.color;
       if (checkered) {
         const double px = o.x() + t * (row.x() + ctx.xs[u] * ctx.c0.x());
         const double py = o.y() + t * (row.y() + ctx.xs[u] * ctx.c0.y());
-        const auto cell = static_cast<int64_t>(std::floor(px * inv_checker)) +
-                          static_cast<int64_t>(std::floor(py * inv_checker));
+        const int64_t cell = FastFloor(px * inv_checker) + FastFloor(py * inv_checker);
         if (cell & 1) color = ctx.checker_color;
       }
       WritePixel(ctx, i, t, brightness, color);
@@ -419,8 +436,21 @@ Renderer::Renderer(const RendererOptions& options)
 
 void Renderer::Reseed(uint32_t seed) {
   rng_.seed(seed);
-  gaussian_.reset();
-  uniform_.reset();
+  has_spare_gaussian_ = false;
+}
+
+double Renderer::NextGaussian() {
+  if (has_spare_gaussian_) {
+    has_spare_gaussian_ = false;
+    return spare_gaussian_;
+  }
+  constexpr double kInv2To32 = 1.0 / 4294967296.0;
+  const double u1 = (static_cast<double>(rng_()) + 0.5) * kInv2To32;  // in (0, 1): log is finite
+  const double angle = 2.0 * std::numbers::pi * static_cast<double>(rng_()) * kInv2To32;
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  spare_gaussian_ = radius * std::sin(angle);
+  has_spare_gaussian_ = true;
+  return radius * std::cos(angle);
 }
 
 bool Renderer::SetLight(const Eigen::Vector3d& to_light_W, double ambient, double diffuse,
@@ -494,7 +524,7 @@ void Renderer::DrawPrimitive(const Primitive& primitive, const Camera& camera,
   if (shape.type != ShapeType::kGroundPlane) {
     const Vec3 p_CP = X_CP.translation();
     const double radius = shape.BoundingRadius();
-    if (p_CP.z() + radius < model.near_clip || p_CP.z() - radius > model.far_clip) return;
+    if (!(p_CP.z() + radius >= model.near_clip && p_CP.z() - radius <= model.far_clip)) return;
     double x_lo, x_hi, y_lo, y_hi;
     DiscSlopeBounds(p_CP.x(), p_CP.z(), radius, &x_lo, &x_hi);
     DiscSlopeBounds(p_CP.y(), p_CP.z(), radius, &y_lo, &y_hi);
@@ -562,6 +592,8 @@ void Renderer::FinishDepth(const CameraModel& model, Images* images) {
   const DepthNoiseOptions& noise = options_.noise;
   const int width = model.width;
   const int height = model.height;
+  const uint64_t random_threshold = ProbabilityThreshold(noise.random_dropout);
+  const uint64_t edge_threshold = ProbabilityThreshold(noise.edge_dropout);
   // Neighbours before the current pixel are already converted (no hit -> 0), those after are
   // not (no hit -> inf): both read as "no hit" here.
   const auto has_hit = [](float value) { return value > 0.0f && value != kNoHit; };
@@ -589,20 +621,19 @@ void Renderer::FinishDepth(const CameraModel& model, Images* images) {
       }
       double measured = true_z;
       if (noise.enabled) {
-        if (noise.random_dropout > 0.0 && uniform_(rng_) < noise.random_dropout) {
+        if (random_threshold > 0 && Chance(random_threshold)) {
           depth_mm[i] = 0;
           continue;
         }
-        if (noise.edge_dropout > 0.0 && at_discontinuity(u, v, true_z) &&
-            uniform_(rng_) < noise.edge_dropout) {
+        if (edge_threshold > 0 && at_discontinuity(u, v, true_z) && Chance(edge_threshold)) {
           depth_mm[i] = 0;
           continue;
         }
         const double std_dev = noise.std_constant + noise.std_per_z2 * measured * measured;
-        if (std_dev > 0.0) measured += std_dev * gaussian_(rng_);
+        if (std_dev > 0.0) measured += std_dev * NextGaussian();
       }
       depth_mm[i] = (measured >= model.depth_min && measured <= model.depth_max)
-                        ? static_cast<uint16_t>(std::lround(measured * 1000.0))
+                        ? static_cast<uint16_t>(measured * 1000.0 + 0.5)  // positive: rounds
                         : uint16_t{0};
     }
   }

@@ -83,9 +83,13 @@ TEST(LookAt, DegenerateInputsAreRejected) {
   EXPECT_FALSE(LookAt({1, 1, 1}, {1, 1, 1}, {0, 0, 1}, &error).has_value());
   EXPECT_EQ(error, "LookAt: eye and target coincide");
   EXPECT_FALSE(LookAt({0, 0, 1}, {0, 0, 0}, {0, 0, 1}, &error).has_value());
-  EXPECT_EQ(error, "LookAt: up is zero or parallel to the view direction");
+  EXPECT_EQ(error, "LookAt: up is zero, huge or parallel to the view direction");
   EXPECT_FALSE(LookAt({0, 0, kNan}, {0, 0, 0}, {0, 0, 1}, &error).has_value());
   EXPECT_EQ(error, "LookAt: eye, target and up must be finite");
+  EXPECT_FALSE(LookAt({0, 0, 1e300}, {0, 0, -1e300}, {1, 0, 0}, &error).has_value());
+  EXPECT_EQ(error, "LookAt: eye and target are too far apart");
+  EXPECT_FALSE(LookAt({0, 0, 1}, {0, 0, 0}, {1e200, 0, 0}, &error).has_value());
+  EXPECT_EQ(error, "LookAt: up is zero, huge or parallel to the view direction");
 }
 
 TEST(Project, PinholeFormulaAndBehindTheCamera) {

@@ -396,6 +396,54 @@ TEST_F(RendererTest, CameraInsideAShapeSeesItsInsideBeyondTheNearPlane) {
   EXPECT_NEAR(images_.DepthMAt(212, 120), 1.2, 1e-6);
 }
 
+TEST_F(RendererTest, BoxCrossingTheNearPlaneIsPerPixelCorrect) {
+  // A strip from behind the camera (z = -1) to z = 3, to the right of and below the optical
+  // axis: several corners are behind the camera, so the conservative bound is in use.
+  const Camera camera = DefaultCamera();
+  Scene scene;
+  AddOrDie(&scene, MakePrimitive(Shape::Box({0.2, 0.05, 2.0}), Translation(0.3, 0.25, 1.0), 1));
+  ASSERT_TRUE(RenderOk(scene, camera));
+  int hits = 0;
+  for (int v = 0; v < images_.height(); ++v) {
+    for (int u = 0; u < images_.width(); ++u) {
+      const Vec3 d = PixelRay(camera.model, u, v);
+      // Depths t at which the ray is inside each slab, intersected with the visible range.
+      double t_lo = camera.model.near_clip;
+      double t_hi = 3.0;
+      if (d.x() <= 0 || d.y() <= 0) {
+        t_hi = -1;  // the strip is entirely at x > 0 and y > 0
+      } else {
+        t_lo = std::max({t_lo, 0.1 / d.x(), 0.2 / d.y()});
+        t_hi = std::min({t_hi, 0.5 / d.x(), 0.3 / d.y()});
+      }
+      if (std::abs(t_hi - t_lo) < 1e-9) continue;  // grazing pixel
+      const bool expected = t_lo < t_hi;
+      ASSERT_EQ(images_.InstanceAt(u, v) == 1, expected) << u << "," << v;
+      if (expected) {
+        ++hits;
+        EXPECT_NEAR(images_.DepthMAt(u, v), t_lo, 1e-5);
+      }
+    }
+  }
+  EXPECT_GT(hits, 1000);
+}
+
+TEST_F(RendererTest, AbsurdlyFarPosesNeitherCrashNorDraw) {
+  Scene scene;
+  AddOrDie(&scene, MakePrimitive(Shape::GroundPlane(0.5), Eigen::Isometry3d::Identity(), 1));
+  for (const Shape& shape : {Shape::Sphere(1e150), Shape::Box({1, 1, 1}), Shape::Capsule(1, 1),
+                             Shape::Cylinder(1e200, 1e200)}) {
+    AddOrDie(&scene, MakePrimitive(shape, Translation(1e300, -1e300, 1e300), 2));
+  }
+  Camera camera = DefaultCamera();
+  camera.X_WC = Translation(0, 0, 1e300);
+  ASSERT_TRUE(RenderOk(scene, camera));
+  for (const float z : images_.depth_m()) ASSERT_TRUE(std::isfinite(z));
+  camera.X_WC = Translation(-1e300, 0, 0);
+  ASSERT_TRUE(RenderOk(scene, camera));
+  for (const float z : images_.depth_m()) ASSERT_TRUE(std::isfinite(z));
+}
+
 TEST(RendererLambert, BrightnessFollowsTheCosineAfterAmbient) {
   RendererOptions options;
   options.ambient = 0.2;

@@ -129,9 +129,15 @@ class Renderer {
 
   RendererOptions options_;
   PixelRays rays_;
+  // Standard normal sample (Box-Muller on 32-bit draws: cheaper than std::normal_distribution,
+  // whose per-pixel cost dominated noisy frames).
+  double NextGaussian();
+  // True with probability threshold / 2^32 (one 32-bit draw).
+  bool Chance(uint64_t threshold) { return rng_() < threshold; }
+
   std::mt19937 rng_;
-  std::normal_distribution<double> gaussian_{0.0, 1.0};
-  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  bool has_spare_gaussian_ = false;
+  double spare_gaussian_ = 0.0;
 };
 
 }  // namespace quadsag::render
