@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 namespace quadsag::perception {
@@ -88,47 +89,97 @@ void ColorDetector::Segment(int k) {
   }
 }
 
-double ColorDetector::HueFit(int k, const cv::Rect& box, int label) const {
-  double centre = 0, half_width = 1;
-  HueCentre(config_.classes[k], &centre, &half_width);
-  double deviation_sum = 0;
-  int count = 0;
-  for (int v = box.y; v < box.y + box.height; ++v) {
-    const int32_t* labels = labels_.ptr<int32_t>(v);
-    const cv::Vec3b* hsv = hsv_.ptr<cv::Vec3b>(v);
-    for (int u = box.x; u < box.x + box.width; ++u) {
-      if (labels[u] != label) continue;
-      deviation_sum += std::min(1.0, HueDistance(hsv[u][0], centre) / half_width);
-      ++count;
-    }
+int ColorDetector::Root(int run) {
+  while (runs_[run].parent != run) {
+    runs_[run].parent = runs_[runs_[run].parent].parent;  // path halving
+    run = runs_[run].parent;
   }
-  // 1 at the profile centre, 0.5 at its edge.
-  return count == 0 ? 0.0 : 1.0 - 0.5 * deviation_sum / count;
+  return run;
+}
+
+void ColorDetector::LabelRuns(const cv::Mat& mask) {
+  runs_.clear();
+  int previous_begin = 0, previous_end = 0;  // runs of the row above: [begin, end)
+  for (int v = 0; v < mask.rows; ++v) {
+    const uint8_t* row = mask.ptr<uint8_t>(v);
+    const int current_begin = static_cast<int>(runs_.size());
+    int u = 0;
+    while (u < mask.cols) {
+      // Skip background eight bytes at a time: most of a mask is empty.
+      while (u + 8 <= mask.cols) {
+        uint64_t word;
+        std::memcpy(&word, row + u, sizeof(word));
+        if (word != 0) break;
+        u += 8;
+      }
+      while (u < mask.cols && row[u] == 0) ++u;
+      if (u >= mask.cols) break;
+      const int begin = u;
+      while (u < mask.cols && row[u] != 0) ++u;
+      const int index = static_cast<int>(runs_.size());
+      runs_.push_back({v, begin, u - 1, index});
+    }
+    // Merge with 8-connected runs of the row above (both lists are sorted by column).
+    int p = previous_begin;
+    for (int c = current_begin; c < static_cast<int>(runs_.size()); ++c) {
+      while (p < previous_end && runs_[p].end < runs_[c].begin - 1) ++p;
+      for (int q = p; q < previous_end && runs_[q].begin <= runs_[c].end + 1; ++q) {
+        const int a = Root(q), b = Root(c);
+        if (a != b) runs_[std::max(a, b)].parent = std::min(a, b);
+      }
+    }
+    previous_begin = current_begin;
+    previous_end = static_cast<int>(runs_.size());
+  }
 }
 
 void ColorDetector::ExtractBlobs(int k, std::vector<Detection>* detections) {
-  const int count =
-      cv::connectedComponentsWithStats(masks_[k], labels_, stats_, centroids_, 8, CV_32S);
+  LabelRuns(masks_[k]);
+  double hue_centre = 0, hue_half_width = 1;
+  HueCentre(config_.classes[k], &hue_centre, &hue_half_width);
+  blob_of_root_.assign(runs_.size(), -1);
+  blobs_.clear();
+  for (int r = 0; r < static_cast<int>(runs_.size()); ++r) {
+    const int root = Root(r);
+    if (blob_of_root_[root] < 0) {
+      blob_of_root_[root] = static_cast<int>(blobs_.size());
+      Blob b;
+      b.x_min = runs_[r].begin, b.x_max = runs_[r].end;
+      b.y_min = b.y_max = runs_[r].row;
+      blobs_.push_back(b);
+    }
+    const Run& run = runs_[r];
+    Blob& b = blobs_[blob_of_root_[root]];
+    const int length = run.end - run.begin + 1;
+    b.area += length;
+    b.x_min = std::min(b.x_min, run.begin);
+    b.x_max = std::max(b.x_max, run.end);
+    b.y_max = std::max(b.y_max, run.row);  // rows arrive in order: y_min is the first
+    b.sum_u += 0.5 * (run.begin + run.end) * length;
+    b.sum_v += static_cast<double>(run.row) * length;
+    const cv::Vec3b* hsv = hsv_.ptr<cv::Vec3b>(run.row);
+    for (int u = run.begin; u <= run.end; ++u)
+      b.hue_deviation_sum += std::min(1.0, HueDistance(hsv[u][0], hue_centre) / hue_half_width);
+  }
+
   const std::size_t first = detections->size();
-  for (int label = 1; label < count; ++label) {
-    const int* s = stats_.ptr<int>(label);
-    const int area = s[cv::CC_STAT_AREA];
-    if (area < config_.min_area_px) continue;
-    const cv::Rect box(s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH],
-                       s[cv::CC_STAT_HEIGHT]);
+  for (const Blob& b : blobs_) {
+    if (b.area < config_.min_area_px) continue;
+    const double area = static_cast<double>(b.area);
     const double area_term = 1.0 - std::exp(-area / config_.full_confidence_area_px);
-    const double confidence = std::clamp(area_term * HueFit(k, box, label), 0.0, 1.0);
+    // Colour fit: 1 at the profile's hue centre, 0.5 at its edge.
+    const double hue_fit = 1.0 - 0.5 * b.hue_deviation_sum / area;
     Detection d;
     d.class_name = config_.classes[k].name;
     d.class_id = k;
-    d.confidence = static_cast<float>(confidence);
-    d.x_min = box.x;
-    d.y_min = box.y;
-    d.x_max = box.x + box.width - 1;
-    d.y_max = box.y + box.height - 1;
-    d.center_u = centroids_.at<double>(label, 0);
-    d.center_v = centroids_.at<double>(label, 1);
-    d.area_px = area;
+    d.confidence = static_cast<float>(std::clamp(area_term * hue_fit, 0.0, 1.0));
+    d.x_min = b.x_min;
+    d.y_min = b.y_min;
+    d.x_max = b.x_max;
+    d.y_max = b.y_max;
+    d.center_u = b.sum_u / area;
+    d.center_v = b.sum_v / area;
+    d.area_px = static_cast<int>(b.area);
     detections->push_back(std::move(d));
   }
   const auto begin = detections->begin() + static_cast<std::ptrdiff_t>(first);

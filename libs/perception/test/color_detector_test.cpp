@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "synthetic.hpp"
 
 namespace quadsag::perception {
@@ -196,6 +198,61 @@ TEST(ColorDetectorTest, RejectsEmptyImageAndBadConfig) {
   bad.morphology.open_kernel = 4;
   EXPECT_EQ(ColorDetector::Create(bad, &error), nullptr);
   EXPECT_NE(error.find("open_kernel"), std::string::npos) << error;
+}
+
+// The run-based labelling against OpenCV's on the detector's own mask: random red shapes that
+// touch, nest, and meet only at corners (8-connectivity).
+TEST(ColorDetectorTest, ComponentsMatchOpenCvLabelling) {
+  ColorDetectorConfig config = testing::ProjectConfig().color;
+  config.morphology = {1, 1};
+  config.min_area_px = 1;
+  config.max_detections_per_class = 1000;
+  auto detector = MakeDetector(config);
+  cv::RNG rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    cv::Mat rgb = Background();
+    for (int i = 0; i < 25; ++i) {
+      const cv::Point a(rng.uniform(0, rgb.cols), rng.uniform(0, rgb.rows));
+      const cv::Point b = a + cv::Point(rng.uniform(-40, 40), rng.uniform(-40, 40));
+      if (i % 3 == 0)
+        cv::line(rgb, a, b, cv::Scalar(200, 30, 30), 1, cv::LINE_8);
+      else if (i % 3 == 1)
+        cv::circle(rgb, a, rng.uniform(1, 20), cv::Scalar(200, 30, 30), 2);
+      else
+        cv::rectangle(rgb, a, b, cv::Scalar(200, 30, 30), cv::FILLED);
+    }
+    const auto detections = DetectAll(detector.get(), rgb);
+    cv::Mat labels, stats, centroids;
+    const int count =
+        cv::connectedComponentsWithStats(detector->mask(0), labels, stats, centroids, 8, CV_32S);
+    std::vector<const Detection*> bottles;
+    for (const auto& d : detections)
+      if (d.class_name == "bottle") bottles.push_back(&d);
+    ASSERT_EQ(static_cast<int>(bottles.size()), count - 1) << trial;
+    for (int label = 1; label < count; ++label) {
+      const int* st = stats.ptr<int>(label);
+      const auto match = std::find_if(bottles.begin(), bottles.end(), [&](const Detection* d) {
+        return d->x_min == st[cv::CC_STAT_LEFT] && d->y_min == st[cv::CC_STAT_TOP] &&
+               d->area_px == st[cv::CC_STAT_AREA];
+      });
+      ASSERT_NE(match, bottles.end()) << trial << " label " << label;
+      EXPECT_EQ((*match)->x_max, st[cv::CC_STAT_LEFT] + st[cv::CC_STAT_WIDTH] - 1);
+      EXPECT_EQ((*match)->y_max, st[cv::CC_STAT_TOP] + st[cv::CC_STAT_HEIGHT] - 1);
+      EXPECT_NEAR((*match)->center_u, centroids.at<double>(label, 0), 1e-9);
+      EXPECT_NEAR((*match)->center_v, centroids.at<double>(label, 1), 1e-9);
+    }
+  }
+}
+
+TEST(ColorDetectorTest, UShapeIsOneObject) {
+  auto detector = MakeDetector(testing::ProjectConfig().color);
+  cv::Mat rgb = Background();
+  DrawRect(&rgb, 100, 50, 110, 150, testing::kRed);   // left arm
+  DrawRect(&rgb, 150, 50, 160, 150, testing::kRed);   // right arm
+  DrawRect(&rgb, 100, 140, 160, 150, testing::kRed);  // joined at the bottom only
+  const auto detections = DetectAll(detector.get(), rgb);
+  ASSERT_EQ(detections.size(), 1u);
+  ExpectBox(detections[0], 100, 50, 160, 150);
 }
 
 TEST(HueDistanceTest, WrapsAtOneEighty) {
