@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "quadsag_detector: %s backend, target '%s', bus %s\n",
                config.backend.c_str(), node.target_class().c_str(), url.c_str());
   while (!g_stop) {
-    if (bus->Handle(100) < 0) {
+    // A stop signal interrupts the wait; that is not an LCM error.
+    if (bus->Handle(100) < 0 && !g_stop) {
       std::fprintf(stderr, "quadsag_detector: LCM error, exiting\n");
       return 1;
     }
