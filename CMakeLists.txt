@@ -15,6 +15,8 @@ option(QUADSAG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(QUADSAG_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(QUADSAG_BENCHMARKS "Build the Google Benchmark targets" OFF)
 
+# Every program in one folder, so tools/sag and the launcher find them by name.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 include(GNUInstallDirs)

@@ -1,11 +1,13 @@
-# Pre-simulator demo: stand-in processes with the real graph's shape. Each waits for the
-# heartbeats of what it depends on, as the real processes will.
+# Demo graph while the controllers are being built: the real simulator (real time, bottle
+# scenario) with stand-in processes for the rest of the graph. Each waits for the heartbeats of
+# what it depends on, as the real processes will. Without real controllers the simulator's
+# watchdog keeps the legs and the arm in joint damping: the robot settles to the ground.
 #   tools/sag launch configs/graphs/demo.yaml --isolated --duration 10 --record
 name: demo
 shutdown_grace_s: 3
 processes:
   - name: sim
-    command: [quadsag_heartbeat_node, --name, sim, --rate, "10", --delay-s, "0.5"]
+    command: [quadsag_simulator, --scenario, bottle_ground, --realtime]
     ready: heartbeat
     restart: {policy: on-failure, backoff_s: 0.5, max_backoff_s: 8, max_restarts: 5}
   - name: trunk_controller

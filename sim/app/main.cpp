@@ -77,6 +77,16 @@ int main(int argc, char** argv) {
     Usage();
     return 2;
   }
+  // A bare name ("bottle_ground") means one of the project's scenarios.
+  if (scenario_path.find('/') == std::string::npos) {
+    std::string name = scenario_path;
+    if (name.size() < 5 || name.substr(name.size() - 5) != ".yaml") name += ".yaml";
+    if (FILE* f = std::fopen(scenario_path.c_str(), "r")) {
+      std::fclose(f);
+    } else {
+      scenario_path = source + "/configs/scenarios/" + name;
+    }
+  }
 
   std::string error;
   quadsag::simnode::SimNodeOptions options;

@@ -105,3 +105,154 @@ TEST(World, StandsTenSecondsOnJointPdAtHome) {
 
 }  // namespace
 }  // namespace quadsag::sim
+
+namespace quadsag::sim {
+namespace {
+
+model::ArmVector ArmQ(const robot_state_t& s) {
+  model::ArmVector q;
+  for (int i = 0; i < 7; ++i) q[i] = s.arm_q[i];
+  return q;
+}
+
+TEST(World, ArmHeldByGravityCompensationAndPdStaysWithinTwoMillimetres) {
+  const auto desc = LoadRobot();
+  World world(desc, WorldOptions{});
+  ASSERT_TRUE(world.Load(EmptyScene(desc.trunk.nominal_height), nullptr));
+  robot_state_t state;
+  world.GetRobotState(&state);
+  const model::ArmVector home = world.model().arm().home_q();
+  const Eigen::Isometry3d X_AEE0 =
+      world.model().arm().FramePose(home, model::ArmFrame::kEndEffector);
+  double worst = 0;
+  for (int k = 0; k < 5000; ++k) {
+    world.GetRobotState(&state);
+    if (k % 4 == 0) world.SetLegCommand(HoldLegs(world, state, 400, 26, true));
+    world.SetArmCommand(HoldArm(world, state, home, 60, 6));
+    world.Step();
+    if (k > 200) {
+      const Eigen::Isometry3d X_AEE =
+          world.model().arm().FramePose(ArmQ(state), model::ArmFrame::kEndEffector);
+      worst = std::max(worst, (X_AEE.translation() - X_AEE0.translation()).norm());
+    }
+  }
+  EXPECT_LT(worst, 0.002) << "end-effector moved " << worst << " m relative to the arm base";
+}
+
+TEST(World, WatchdogDampsTheArmAndRecovers) {
+  const auto desc = LoadRobot();
+  World world(desc, WorldOptions{});
+  ASSERT_TRUE(world.Load(EmptyScene(desc.trunk.nominal_height), nullptr));
+  robot_state_t state;
+  for (int k = 0; k < 200; ++k) {
+    world.GetRobotState(&state);
+    world.SetArmCommand(HoldArm(world, state, world.model().arm().home_q(), 60, 6));
+    world.Step();
+  }
+  world.GetRobotState(&state);
+  EXPECT_EQ(state.arm_mode, int8_t{robot_state_t::MODE_COMMANDED});
+  for (int k = 0; k < 50; ++k) world.Step();  // exactly the timeout: still commanded
+  world.GetRobotState(&state);
+  EXPECT_EQ(state.arm_mode, int8_t{robot_state_t::MODE_COMMANDED});
+  world.Step();
+  world.Step();
+  world.GetRobotState(&state);
+  EXPECT_EQ(state.arm_mode, int8_t{robot_state_t::MODE_DAMPING});
+  EXPECT_EQ(world.arm_watchdog_trips(), 1);
+  world.SetArmCommand(HoldArm(world, state, world.model().arm().home_q(), 60, 6));
+  world.Step();
+  world.GetRobotState(&state);
+  EXPECT_EQ(state.arm_mode, int8_t{robot_state_t::MODE_COMMANDED});
+}
+
+// The gripper closes on a 0.5 kg cylinder standing on the ground and the arm lifts it 20 cm:
+// friction alone must hold it (the object may slip at most 1 cm relative to the fingers).
+TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
+  const auto desc = LoadRobot();
+  World world(desc, WorldOptions{});
+  const model::ArmModel& arm = world.model().arm();
+  const Eigen::Isometry3d X_WB(Eigen::Translation3d(0, 0, desc.trunk.nominal_height));
+  const Eigen::Isometry3d X_WA = X_WB * arm.X_BA();
+
+  // Top-down grasp: tool z pointing down, fingers closing along world y.
+  const double radius = 0.03, length = 0.15;
+  const Vector3d p_WObject(0.95, 0.0, 0.5 * length);
+  Eigen::Isometry3d X_WTcp = Eigen::Isometry3d::Identity();
+  X_WTcp.linear() << 0, 1, 0,  //
+      1, 0, 0,                 //
+      0, 0, -1;
+  X_WTcp.translation() = p_WObject + Vector3d(0, 0, 0.5 * length - 0.03);
+  model::IkTarget target;
+  target.frame = model::ArmFrame::kToolCentre;
+  target.X_AF = X_WA.inverse() * X_WTcp;
+  model::ArmVector seed = arm.home_q();
+  const model::IkResult grasp_ik = arm.SolveIk(target, seed, model::IkOptions{});
+  ASSERT_TRUE(grasp_ik.converged) << model::IkStatusName(grasp_ik.status);
+
+  SceneSpec scene = EmptyScene(desc.trunk.nominal_height);
+  ObjectSpec cyl;
+  cyl.name = "cylinder";
+  cyl.class_name = "bottle";
+  cyl.shape = ShapeType::kCylinder;
+  cyl.size = Vector3d(radius, length, 0);
+  cyl.mass = 0.5;
+  cyl.friction = 0.9;
+  cyl.X_WO = Eigen::Isometry3d(Eigen::Translation3d(p_WObject));
+  scene.objects.push_back(cyl);
+  scene.target_name = "cylinder";
+  scene.arm_q = grasp_ik.q;
+  ASSERT_TRUE(world.Load(scene, nullptr));
+
+  // Waypoints straight up, solved once up front.
+  std::vector<model::ArmVector> path;
+  model::ArmVector q = grasp_ik.q;
+  for (int i = 0; i <= 100; ++i) {
+    target.X_AF = X_WA.inverse() * (Eigen::Translation3d(0, 0, 0.2 * i / 100.0) * X_WTcp);
+    const model::IkResult r = arm.SolveIk(target, q, model::IkOptions{});
+    ASSERT_TRUE(r.converged) << i;
+    q = r.q;
+    path.push_back(q);
+  }
+
+  robot_state_t state;
+  sim_truth_t truth;
+  double tcp_z0 = 0, obj_z0 = 0;
+  for (int k = 0; k < 4500; ++k) {
+    world.GetRobotState(&state);
+    if (k % 4 == 0) world.SetLegCommand(HoldLegs(world, state, 400, 26, true));
+    // 0-0.5 s settle open, 0.5-1.2 s close, 1.2-3.2 s lift along the path, then hold.
+    const int waypoint = std::clamp((k - 1200) / 20, 0, 100);
+    arm_command_t cmd = HoldArm(world, state, path[waypoint], 200, 15);
+    cmd.gripper_mode = k < 500 ? arm_command_t::GRIPPER_OPEN : arm_command_t::GRIPPER_CLOSE;
+    cmd.gripper_opening = 0.085;
+    cmd.gripper_force = 60;
+    world.SetArmCommand(cmd);
+    world.Step();
+    if (k == 1199) {
+      world.GetTruth(&truth);
+      obj_z0 = truth.objects[0].p_W[2];
+      tcp_z0 = (world.X_WB() * arm.X_BA() *
+                arm.FramePose(ArmQ(state), model::ArmFrame::kToolCentre))
+                   .translation()
+                   .z();
+    }
+  }
+  world.GetRobotState(&state);
+  world.GetTruth(&truth);
+  const double tcp_rise =
+      (world.X_WB() * arm.X_BA() * arm.FramePose(ArmQ(state), model::ArmFrame::kToolCentre))
+          .translation()
+          .z() -
+      tcp_z0;
+  const double obj_rise = truth.objects[0].p_W[2] - obj_z0;
+  EXPECT_GT(tcp_rise, 0.18);
+  EXPECT_GT(obj_rise, 0.18);
+  EXPECT_LT(std::abs(tcp_rise - obj_rise), 0.01) << "tcp " << tcp_rise << " object " << obj_rise;
+  EXPECT_EQ(truth.objects[0].gripper_contacts, 2);
+  EXPECT_TRUE(truth.object_lifted);
+  EXPECT_TRUE(truth.object_held);
+  EXPECT_NEAR(state.gripper_opening, 2 * radius, 0.005);
+}
+
+}  // namespace
+}  // namespace quadsag::sim
