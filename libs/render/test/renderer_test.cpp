@@ -307,6 +307,41 @@ TEST_F(RendererTest, TiltedCylinderAndCapsuleHitsLieOnTheirSurfaces) {
   EXPECT_GT(hits[2], 1000);
 }
 
+TEST_F(RendererTest, TiltedCapsuleCoversExactlyThePixelsWhoseRayPassesWithinItsRadius) {
+  const Camera camera = DefaultCamera();
+  const Vec3 centre(0.1, -0.05, 0.9);
+  const Vec3 axis = Vec3(0.6, 0.3, 0.74).normalized();
+  const double radius = 0.07;
+  const double length = 0.35;
+  Scene scene;
+  AddOrDie(&scene, MakePrimitive(Shape::Capsule(radius, length),
+                                 Pose(centre, Eigen::AngleAxisd(Eigen::Quaterniond::FromTwoVectors(
+                                                  Vec3::UnitZ(), axis))),
+                                 3));
+  ASSERT_TRUE(RenderOk(scene, camera));
+  int hits = 0;
+  for (int v = 0; v < images_.height(); ++v) {
+    for (int u = 0; u < images_.width(); ++u) {
+      // Squared distance from the ray's line to centre + s axis is quadratic in s: minimise it
+      // over the segment.
+      const Vec3 d = PixelRay(camera.model, u, v).normalized();
+      const auto distance_squared = [&](double s) {
+        const Vec3 p = centre + s * axis;
+        return p.squaredNorm() - std::pow(p.dot(d), 2);
+      };
+      const double a = 1.0 - std::pow(axis.dot(d), 2);
+      const double b = centre.dot(axis) - centre.dot(d) * axis.dot(d);
+      const double s = std::clamp(-b / a, -length / 2, length / 2);
+      const double distance = std::sqrt(std::max(0.0, distance_squared(s)));
+      if (std::abs(distance - radius) < 1e-7) continue;  // grazing pixel
+      const bool expected = distance < radius;
+      ASSERT_EQ(images_.InstanceAt(u, v) == 3, expected) << u << "," << v;
+      hits += expected;
+    }
+  }
+  EXPECT_GT(hits, 1000);
+}
+
 TEST_F(RendererTest, BigBoxInFrontHidesTheSphereCompletely) {
   const Camera camera = DefaultCamera();
   Scene scene;
