@@ -361,6 +361,36 @@ void RasterizePlane(const Vec3& o, double checker_size, const DrawContext& ctx,
   }
 }
 
+// Standard normal quantile x with Phi(x) = p, 0 < p < 1: the rational start of Abramowitz and
+// Stegun 26.2.23 (error < 4.5e-4) refined by two Newton steps on Phi(x) = erfc(-x / sqrt 2) / 2.
+double NormalQuantile(double p) {
+  const double tail = std::min(p, 1.0 - p);
+  const double t = std::sqrt(-2.0 * std::log(tail));
+  double x = t - (2.515517 + t * (0.802853 + t * 0.010328)) /
+                     (1.0 + t * (1.432788 + t * (0.189269 + t * 0.001308)));
+  if (p < 0.5) x = -x;
+  for (int iteration = 0; iteration < 2; ++iteration) {
+    const double cdf = 0.5 * std::erfc(-x / std::numbers::sqrt2);
+    const double pdf = std::exp(-0.5 * x * x) / std::sqrt(2.0 * std::numbers::pi);
+    x -= (cdf - p) / pdf;
+  }
+  return x;
+}
+
+// Quantiles at the centres of equal-probability bins, rescaled to unit variance (cutting the
+// tails would otherwise shrink the std by ~0.1%).
+void FillNormalQuantiles(std::vector<float>* table) {
+  const size_t n = table->size();
+  double sum_squares = 0.0;
+  std::vector<double> quantiles(n);
+  for (size_t i = 0; i < n; ++i) {
+    quantiles[i] = NormalQuantile((static_cast<double>(i) + 0.5) / static_cast<double>(n));
+    sum_squares += quantiles[i] * quantiles[i];
+  }
+  const double scale = 1.0 / std::sqrt(sum_squares / static_cast<double>(n));
+  for (size_t i = 0; i < n; ++i) (*table)[i] = static_cast<float>(quantiles[i] * scale);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -430,27 +460,16 @@ std::unique_ptr<Renderer> Renderer::Create(const RendererOptions& options, std::
 }
 
 Renderer::Renderer(const RendererOptions& options)
-    : options_(options), rays_(options.max_width, options.max_height), rng_(options.noise.seed) {
+    : options_(options),
+      rays_(options.max_width, options.max_height),
+      gaussian_quantiles_(kGaussianTableSize),
+      rng_(options.noise.seed) {
   options_.to_light_W.normalize();
+  FillNormalQuantiles(&gaussian_quantiles_);
 }
 
 void Renderer::Reseed(uint32_t seed) {
   rng_.seed(seed);
-  has_spare_gaussian_ = false;
-}
-
-double Renderer::NextGaussian() {
-  if (has_spare_gaussian_) {
-    has_spare_gaussian_ = false;
-    return spare_gaussian_;
-  }
-  constexpr double kInv2To32 = 1.0 / 4294967296.0;
-  const double u1 = (static_cast<double>(rng_()) + 0.5) * kInv2To32;  // in (0, 1): log is finite
-  const double angle = 2.0 * std::numbers::pi * static_cast<double>(rng_()) * kInv2To32;
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  spare_gaussian_ = radius * std::sin(angle);
-  has_spare_gaussian_ = true;
-  return radius * std::cos(angle);
 }
 
 bool Renderer::SetLight(const Eigen::Vector3d& to_light_W, double ambient, double diffuse,

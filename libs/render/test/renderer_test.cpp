@@ -664,17 +664,25 @@ TEST_F(DepthNoiseTest, GaussianStdGrowsWithZSquaredAndIsSeeded) {
   ASSERT_TRUE(renderer->Render(scene_, camera_, &images));
   double sum = 0;
   double sum_squared = 0;
+  int within_one_std = 0;
+  int beyond_three_std = 0;
   const auto depth = images.depth_mm();
   for (const uint16_t mm : depth) {
     ASSERT_NE(mm, 0);
     sum += mm - 2000.0;
     sum_squared += (mm - 2000.0) * (mm - 2000.0);
+    within_one_std += std::abs(mm - 2000.0) < 9.0;
+    beyond_three_std += std::abs(mm - 2000.0) > 27.5;
   }
   const double n = static_cast<double>(depth.size());
   const double mean = sum / n;
   const double std_dev = std::sqrt(sum_squared / n - mean * mean);
   EXPECT_NEAR(mean, 0.0, 0.2);
   EXPECT_NEAR(std_dev, 9.0, 0.3);  // rounding to mm adds 1/12 mm^2 of variance
+  // Shape: |e| < 9 mm means |e| <= 8.5 mm before rounding (erf(8.5 / 9 / sqrt 2) = 0.655);
+  // beyond 27.5 mm (about 3 std): erfc(27.5 / 9 / sqrt 2) = 0.22 %.
+  EXPECT_NEAR(within_one_std / n, 0.655, 0.01);
+  EXPECT_NEAR(beyond_three_std / n, 0.0022, 0.0008);
   // depth_m stays exact.
   EXPECT_NEAR(images.DepthMAt(10, 10), 2.0, 1e-6);
 

@@ -22,6 +22,7 @@ namespace quadsag::render {
 struct DepthNoiseOptions {
   bool enabled = false;
   // Standard deviation of the Gaussian depth error: std_constant + std_per_z2 * z^2 (m, 1/m).
+  // Samples come from a table of 16384 normal quantiles (|error| < 3.9 std).
   double std_constant = 0.0;
   double std_per_z2 = 0.0;
   // Probability that a valid pixel reads 0, anywhere / at a depth discontinuity.
@@ -129,15 +130,17 @@ class Renderer {
 
   RendererOptions options_;
   PixelRays rays_;
-  // Standard normal sample (Box-Muller on 32-bit draws: cheaper than std::normal_distribution,
-  // whose per-pixel cost dominated noisy frames).
-  double NextGaussian();
+  // Standard normal sample: one 32-bit draw indexes a table of equally likely normal quantiles
+  // (kGaussianTableSize of them, tails cut near 3.9 sigma). Several times cheaper per pixel than
+  // std::normal_distribution or Box-Muller, which dominated noisy frames.
+  double NextGaussian() { return gaussian_quantiles_[rng_() >> kGaussianTableShift]; }
   // True with probability threshold / 2^32 (one 32-bit draw).
   bool Chance(uint64_t threshold) { return rng_() < threshold; }
 
+  static constexpr int kGaussianTableShift = 18;  // 32 - 14 bits
+  static constexpr size_t kGaussianTableSize = size_t{1} << (32 - kGaussianTableShift);
+  std::vector<float> gaussian_quantiles_;
   std::mt19937 rng_;
-  bool has_spare_gaussian_ = false;
-  double spare_gaussian_ = 0.0;
 };
 
 }  // namespace quadsag::render
