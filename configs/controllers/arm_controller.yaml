@@ -1,0 +1,91 @@
+# Arm controller (procs/arm_controller, libs/arm_control). Every key is optional; the values here
+# are the defaults of ArmControlConfig. SI units; azimuths in the arm base frame A
+# (0 = straight ahead, + = left).
+
+# ---- timing, robot clock
+detection_timeout: 0.3      # s: older DETECTIONS stop the servoing term and the base units
+sag_command_timeout: 0.5    # s: older SAG_COMMAND -> hold the arm, stand (MODE_NO_COMMAND)
+dt: 0.001                   # s, controller period
+
+# ---- postures and joint PD (Home Posture Arm Joints, holds)
+# Search posture: the vendor home [0, 0.26, 3.14, -2.27, 0, 0.96, 1.57] with joint 6 at 0.26 so
+# the camera looks about 40 deg down-forward (ground seen from about 1.3 m ahead).
+home_q: [0, 0.26, 3.14, -2.27, 0, 0.26, 1.57]
+joint_kp: [200, 200, 120, 120, 25, 25, 12]
+joint_kd: [20, 20, 10, 10, 2, 2, 1]
+joint_tolerance: 0.03
+joint_speed_tolerance: 0.1
+# Joint-space PD units go to the driver's joint PD (same law, implicit damping at 1 kHz).
+joint_pd_in_driver: true
+driver_damping: [2, 2, 2, 2, 0.3, 0.3, 0.2]   # implicit damping on Cartesian-controlled joints
+
+# ---- wrist Cartesian impedance, joints 1, 2, 4 (joint 3 held)
+wrist_kp: 800
+wrist_kd: 60
+wrist_speed: 0.2
+wrist_tolerance: 0.02
+wrist_left_limit: 1.75      # rad; the wrist stays above the trunk's front half at the limits
+wrist_right_limit: -1.75
+wrist_circle_rate: 0.4      # rad/s
+azimuth_tolerance: 0.05
+
+# ---- end-effector orientation impedance, joints 5, 6, 7
+ee_kp: 12
+ee_kd: 1.0
+look_down_angle: 0.70       # rad below the horizon (sets the EE height about the wrist)
+look_back_angle: 1.6        # rad beyond the wrist azimuth
+look_back_rate: 0.5
+ee_tolerance: 0.06
+
+# ---- grasp
+wrist_above_grasp: 0.25
+min_wrist_radius: 0.25
+min_wrist_height: -0.10
+pose_kp_position: 600
+pose_kd_position: 50
+pose_kp_rotation: 25
+pose_kd_rotation: 2.0
+null_kp: 4
+null_kd: 1.0
+grasp_speed: 0.08
+grasp_position_tolerance: 0.015
+grasp_orientation_tolerance: 0.08
+
+# ---- base reference generators
+maintain_kp: 1.0
+yaw_kp: 1.5
+max_yaw_rate: 0.5
+yaw_tolerance: 0.03
+forward_kp: 1.0
+max_forward_speed: 0.3
+max_backward_speed: 0.1
+distance_tolerance: 0.02
+workspace_reach: 0.65
+lowest_reach: -0.45
+pitch_per_metre: 1.5
+max_pitch: 0.3
+pitch_tolerance: 0.02
+
+# ---- gripper
+gripper_open_opening: 0.085
+default_grip_force: 40
+min_grip_force: 20
+max_grip_force: 235
+object_min_opening: 0.005
+
+# ---- limits, stale state
+torque_margin: 1.0
+hold_kp: 30
+hold_kd: 4
+
+# ---- visual servoing (IBVS on joints 5, 6, 7)
+servo:
+  gain: 2.0
+  pinv_damping: 0.001
+  max_joint_rate: 1.0
+  max_target_lead: 0.25
+  default_depth: 1.0
+  feature_space_mapping: true
+  kp: [25, 25, 12]
+  kd: [2.0, 2.0, 1.0]
+  reached_error: 0.03

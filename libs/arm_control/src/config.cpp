@@ -1,0 +1,25 @@
+#include "quadsag/arm_control/config.hpp"
+
+namespace quadsag::arm_control {
+
+bool ArmControlConfig::IsValid(std::string* error) const {
+  if (wrist_right_limit >= wrist_left_limit) {
+    *error = "wrist_right_limit must be below wrist_left_limit";
+    return false;
+  }
+  if (min_grip_force > max_grip_force) {
+    *error = "min_grip_force must not exceed max_grip_force";
+    return false;
+  }
+  if (!home_q.allFinite()) {
+    *error = "home_q must be finite";
+    return false;
+  }
+  return true;
+}
+
+bool LoadArmControlConfig(const std::string& file, ArmControlConfig* config, std::string* error) {
+  return config::LoadYamlFile(file, config, error);
+}
+
+}  // namespace quadsag::arm_control
