@@ -111,7 +111,8 @@ void ArmController::StartUnits(const sag_command_t& sag, int32_t arm_units, int3
   if (Has(new_arm, Cmd::ARM_WRIST_CIRCLE)) wrist_circle_.Start(circle_, p_A_wrist_);
   if (Has(new_arm, Cmd::ARM_WRIST_POSITION)) wrist_position_.Start(circle_, p_A_wrist_);
   if (Has(new_arm, Cmd::ARM_WRIST_ADJUST_HEIGHT)) wrist_height_.Start(p_A_wrist_);
-  if (Has(new_arm, Cmd::ARM_EE_LOOK_BACK) || (Has(arm_units, Cmd::ARM_EE_LOOK_BACK) && side_changed))
+  if (Has(new_arm, Cmd::ARM_EE_LOOK_BACK) ||
+      (Has(arm_units, Cmd::ARM_EE_LOOK_BACK) && side_changed))
     ee_look_back_.Start(p_A_wrist_, sag.side, config_.look_back_angle);
   if (Has(new_arm, Cmd::ARM_GRASP_POSE)) grasp_started_for_.setConstant(1e9);  // restart
   if (Has(new_base, Cmd::BASE_MAINTAIN_POSE)) maintain_pose_.Start(X_WB_);
@@ -150,11 +151,11 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
                           : home       ? UpperMode::kHome
                           : ee_unit    ? UpperMode::kWristHold
                                        : UpperMode::kJointHold;
-  const LowerMode lower = pose      ? LowerMode::kPose
+  const LowerMode lower = pose                                       ? LowerMode::kPose
                           : Has(arm_units, Cmd::ARM_VISUAL_SERVOING) ? LowerMode::kServo
-                          : ee_unit ? LowerMode::kEeImpedance
-                          : home    ? LowerMode::kHome
-                                    : LowerMode::kJointHold;
+                          : ee_unit                                  ? LowerMode::kEeImpedance
+                          : home                                     ? LowerMode::kHome
+                                                                     : LowerMode::kJointHold;
   // Holds and the servo start from where the arm is when ownership changes.
   if (!has_mode_ || upper != upper_mode_) {
     q_hold_.head<4>() = q_.head<4>();
@@ -187,17 +188,16 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
         p_A_grasp = X_AW * Eigen::Vector3d(sag.grasp.p_W_tcp[0], sag.grasp.p_W_tcp[1],
                                            sag.grasp.p_W_tcp[2]);
       }
-      target = wrist_height_.Step(p_A_wrist_, p_A_grasp, k.wrist_above_grasp,
-                                  k.min_wrist_radius, k.min_wrist_height, k.wrist_speed, dt,
-                                  k.wrist_tolerance);
+      target = wrist_height_.Step(p_A_wrist_, p_A_grasp, k.wrist_above_grasp, k.min_wrist_radius,
+                                  k.min_wrist_height, k.wrist_speed, dt, k.wrist_tolerance);
     } else if (Has(arm_units, Cmd::ARM_WRIST_POSITION)) {
       std::optional<Eigen::Vector3d> p_A_object;
       if (p_W_object_) p_A_object = (X_WB_ * arm_.X_BA()).inverse() * *p_W_object_;
       target = wrist_position_.Step(p_A_wrist_, p_A_object, k.wrist_circle_rate, dt,
                                     k.azimuth_tolerance, k.wrist_tolerance);
     } else if (Has(arm_units, Cmd::ARM_WRIST_CIRCLE)) {
-      target = wrist_circle_.Step(p_A_wrist_, sag.side, k.wrist_circle_rate, dt,
-                                  k.azimuth_tolerance);
+      target =
+          wrist_circle_.Step(p_A_wrist_, sag.side, k.wrist_circle_rate, dt, k.azimuth_tolerance);
     }
     wrist_target_A_ = target;
     const Eigen::Matrix3d J_w = arm_.WristPositionJacobian(kin_);
@@ -253,9 +253,8 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
     reached_ |= bit;
     const Eigen::Matrix3d J_rot = J_ee_.block<3, 3>(3, 4);
     const Eigen::Vector3d w = J_ee_.bottomRows<3>() * qd_;
-    const Eigen::Vector3d t = EeOrientationTorque(J_rot, R_AC_des * R_CEE_,
-                                                  kin_.pose(ArmFrame::kEndEffector).linear(), w,
-                                                  k.ee_kp, k.ee_kd);
+    const Eigen::Vector3d t = EeOrientationTorque(
+        J_rot, R_AC_des * R_CEE_, kin_.pose(ArmFrame::kEndEffector).linear(), w, k.ee_kp, k.ee_kd);
     tau_.tail<3>() += t;
   } else if (lower == LowerMode::kHome || lower == LowerMode::kJointHold) {
     const ArmVector& target = lower == LowerMode::kHome ? k.home_q : q_hold_;
@@ -271,11 +270,11 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
     if ((p_W_grasp - grasp_started_for_).norm() > 1e-6) {
       Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
       X_WG.translation() = p_W_grasp;
-      X_WG.linear() = ToolRotationFromGrasp(
-          Eigen::Quaterniond(sag.grasp.quat_WG[0], sag.grasp.quat_WG[1], sag.grasp.quat_WG[2],
-                             sag.grasp.quat_WG[3])
-              .normalized()
-              .toRotationMatrix());
+      X_WG.linear() =
+          ToolRotationFromGrasp(Eigen::Quaterniond(sag.grasp.quat_WG[0], sag.grasp.quat_WG[1],
+                                                   sag.grasp.quat_WG[2], sag.grasp.quat_WG[3])
+                                    .normalized()
+                                    .toRotationMatrix());
       grasp_pose_.Start(X_W_tool,
                         Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
                                         sag.grasp.p_W_pregrasp[2]),
@@ -284,8 +283,7 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
     }
     Eigen::Vector3d v_W_des;
     const Eigen::Isometry3d X_W_des = grasp_pose_.Step(k.grasp_speed, dt, &v_W_des);
-    grasp_pose_.UpdateReached(X_W_tool, k.grasp_position_tolerance,
-                              k.grasp_orientation_tolerance);
+    grasp_pose_.UpdateReached(X_W_tool, k.grasp_position_tolerance, k.grasp_orientation_tolerance);
     if (grasp_pose_.reached()) reached_ |= Cmd::ARM_GRASP_POSE;
     // The target is fixed in W; the arm sees it in A through the current base pose.
     const Eigen::Isometry3d X_AW = X_WA.inverse();
@@ -352,8 +350,7 @@ void ArmController::RunBase(const sag_command_t& sag, int32_t base_units) {
       mark(reached, Cmd::BASE_MOVE_FORWARD_DISTANCE);
     }
     if (Has(base_units, Cmd::BASE_ROTATE_YAW_AS_EE)) {
-      add(RotateYawAsEe(ee_object_.yaw_error, k.yaw_kp, k.max_yaw_rate, k.yaw_tolerance,
-                        &reached));
+      add(RotateYawAsEe(ee_object_.yaw_error, k.yaw_kp, k.max_yaw_rate, k.yaw_tolerance, &reached));
       mark(reached, Cmd::BASE_ROTATE_YAW_AS_EE);
     }
   }
@@ -409,9 +406,9 @@ void ArmController::FillGripper(const robot_state_t& state, const sag_command_t&
     case arm_command_t::GRIPPER_POSITION:
       // SAG_COMMAND carries no opening: open to the grasp's width plus a margin.
       c.gripper_mode = arm_command_t::GRIPPER_POSITION;
-      c.gripper_opening =
-          sag.has_grasp ? std::clamp(sag.grasp.width + 0.02, 0.0, k.gripper_open_opening)
-                        : k.gripper_open_opening;
+      c.gripper_opening = sag.has_grasp
+                              ? std::clamp(sag.grasp.width + 0.02, 0.0, k.gripper_open_opening)
+                              : k.gripper_open_opening;
       break;
     default:
       break;
@@ -487,17 +484,17 @@ bool ArmController::OutputFinite() const {
   const arm_command_t& c = out_.arm;
   const base_command_t& b = out_.base;
   const arm_status_t& s = out_.status;
-  return Finite(c.tau_ff) && Finite(c.q_des) && Finite(c.qd_des) && Finite(c.kp) &&
-         Finite(c.kd) && std::isfinite(c.gripper_opening) && std::isfinite(c.gripper_force) &&
-         Finite(b.v_B) && Finite(b.w_B) && std::isfinite(b.pitch) && Finite(s.p_B_wrist) &&
-         Finite(s.p_B_ee) && Finite(s.quat_B_ee) && Finite(s.p_W_ee) && Finite(s.image_error_px) &&
+  return Finite(c.tau_ff) && Finite(c.q_des) && Finite(c.qd_des) && Finite(c.kp) && Finite(c.kd) &&
+         std::isfinite(c.gripper_opening) && std::isfinite(c.gripper_force) && Finite(b.v_B) &&
+         Finite(b.w_B) && std::isfinite(b.pitch) && Finite(s.p_B_wrist) && Finite(s.p_B_ee) &&
+         Finite(s.quat_B_ee) && Finite(s.p_W_ee) && Finite(s.image_error_px) &&
          std::isfinite(s.image_error_norm) && std::isfinite(s.ee_object_distance) &&
          std::isfinite(s.yaw_error);
 }
 
 const ArmControllerOutput& ArmController::Step(const robot_state_t& state,
-                                               const detections_t* latest,
-                                               const sag_command_t& sag, int64_t utime) {
+                                               const detections_t* latest, const sag_command_t& sag,
+                                               int64_t utime) {
   ++counters_.ticks;
   if (!ReadState(state)) {
     ++counters_.bad_states;
@@ -511,9 +508,9 @@ const ArmControllerOutput& ArmController::Step(const robot_state_t& state,
     ee_object_ = ComputeEeObject(arm_.X_BF(kin_, ArmFrame::kEndEffector).translation(), p_B_object);
   }
 
-  const bool has_command = !(sag.utime == 0 && sag.sequence == 0) &&
-                           utime - sag.utime <=
-                               static_cast<int64_t>(config_.sag_command_timeout * 1e6);
+  const bool has_command =
+      !(sag.utime == 0 && sag.sequence == 0) &&
+      utime - sag.utime <= static_cast<int64_t>(config_.sag_command_timeout * 1e6);
   const int32_t arm_units = has_command ? sag.arm_units : 0;
   const int32_t base_units = has_command ? sag.base_units : 0;
   if (!has_command) ++counters_.no_command_ticks;

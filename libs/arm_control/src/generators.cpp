@@ -58,8 +58,8 @@ void WristCircleGenerator::Start(const WristCircle& circle, const Eigen::Vector3
   reached_ = false;
 }
 
-Eigen::Vector3d WristCircleGenerator::Step(const Eigen::Vector3d& p_A_wrist, int side,
-                                           double rate, double dt, double tolerance) {
+Eigen::Vector3d WristCircleGenerator::Step(const Eigen::Vector3d& p_A_wrist, int side, double rate,
+                                           double dt, double tolerance) {
   const double limit = side >= 0 ? circle_.left_limit : circle_.right_limit;
   azimuth_ = StepToward(azimuth_, limit, rate * dt);
   const double measured = WristCircle::Azimuth(p_A_wrist);
@@ -98,9 +98,8 @@ Eigen::Vector3d WristPositionGenerator::Step(const Eigen::Vector3d& p_A_wrist,
 
 Eigen::Vector3d WristHeightGenerator::Step(const Eigen::Vector3d& p_A_wrist,
                                            const std::optional<Eigen::Vector3d>& p_A_grasp,
-                                           double above_grasp, double min_radius,
-                                           double min_height, double speed, double dt,
-                                           double tolerance) {
+                                           double above_grasp, double min_radius, double min_height,
+                                           double speed, double dt, double tolerance) {
   if (p_A_grasp) {
     const double bearing = WristCircle::Azimuth(*p_A_grasp);
     goal_ = Eigen::Vector3d(min_radius * std::cos(bearing), min_radius * std::sin(bearing),
@@ -136,8 +135,8 @@ Eigen::Matrix3d EeLookBackGenerator::Step(double down, double rate, double dt,
 }
 
 bool PostureReached(const Eigen::Matrix<double, 7, 1>& q, const Eigen::Matrix<double, 7, 1>& qd,
-                    const Eigen::Matrix<double, 7, 1>& q_des, unsigned joint_mask,
-                    double tolerance, double speed_tolerance) {
+                    const Eigen::Matrix<double, 7, 1>& q_des, unsigned joint_mask, double tolerance,
+                    double speed_tolerance) {
   for (int i = 0; i < 7; ++i) {
     if (!(joint_mask & (1u << i))) continue;
     if (std::abs(q[i] - q_des[i]) > tolerance || std::abs(qd[i]) > speed_tolerance) return false;
@@ -188,8 +187,8 @@ Eigen::Isometry3d GraspPoseGenerator::Step(double speed, double dt, Eigen::Vecto
   return X;
 }
 
-void GraspPoseGenerator::UpdateReached(const Eigen::Isometry3d& X_W_tool,
-                                       double position_tolerance, double orientation_tolerance) {
+void GraspPoseGenerator::UpdateReached(const Eigen::Isometry3d& X_W_tool, double position_tolerance,
+                                       double orientation_tolerance) {
   reached_ = s_ >= 2.0 &&
              (X_W_tool.translation() - grasp_.translation()).norm() <= position_tolerance &&
              OrientationError(grasp_.linear(), X_W_tool.linear()).norm() <= orientation_tolerance;
@@ -204,8 +203,7 @@ void MaintainPoseGenerator::Start(const Eigen::Isometry3d& X_WB) {
 }
 
 BaseTwist MaintainPoseGenerator::Step(const Eigen::Isometry3d& X_WB, double kp, double max_speed,
-                                      double max_yaw_rate, double tolerance,
-                                      double yaw_tolerance) {
+                                      double max_yaw_rate, double tolerance, double yaw_tolerance) {
   BaseTwist t;
   Eigen::Vector3d e_W = p_W_ - X_WB.translation();
   e_W.z() = 0;
@@ -237,8 +235,7 @@ BaseTwist RotateYawPiGenerator::Step(const Eigen::Isometry3d& X_WB, double kp, d
   return t;
 }
 
-EeObjectGeometry ComputeEeObject(const Eigen::Vector3d& p_B_ee,
-                                 const Eigen::Vector3d& p_B_object) {
+EeObjectGeometry ComputeEeObject(const Eigen::Vector3d& p_B_ee, const Eigen::Vector3d& p_B_object) {
   const Eigen::Vector2d d = (p_B_object - p_B_ee).head<2>();
   return {d.norm(), std::atan2(d.y(), d.x())};
 }

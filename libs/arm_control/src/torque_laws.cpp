@@ -24,14 +24,14 @@ Eigen::Vector3d WristImpedanceTorque(const Eigen::Matrix3d& J_w, const Eigen::Ve
 }
 
 Eigen::Vector3d EeOrientationTorque(const Eigen::Matrix3d& J_rot, const Eigen::Matrix3d& R_des,
-                                    const Eigen::Matrix3d& R, const Eigen::Vector3d& w,
-                                    double kp, double kd) {
+                                    const Eigen::Matrix3d& R, const Eigen::Vector3d& w, double kp,
+                                    double kd) {
   return J_rot.transpose() * (kp * OrientationError(R_des, R) - kd * w);
 }
 
 ArmVector PoseImpedanceTorque(const model::ArmJacobian& J, const Eigen::Isometry3d& X_des,
-                              const Eigen::Isometry3d& X, const Vector6d& V_des,
-                              const ArmVector& q, const ArmVector& qd, const ArmVector& q_rest,
+                              const Eigen::Isometry3d& X, const Vector6d& V_des, const ArmVector& q,
+                              const ArmVector& qd, const ArmVector& q_rest,
                               const PoseImpedanceGains& g) {
   const Vector6d V = J * qd;
   Vector6d wrench;

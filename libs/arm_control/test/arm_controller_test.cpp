@@ -39,8 +39,8 @@ class ArmControllerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string error;
-    ASSERT_TRUE(model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &desc_,
-                                            &error))
+    ASSERT_TRUE(
+        model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &desc_, &error))
         << error;
     arm_ = std::make_unique<model::ArmModel>(desc_);
     std::string cfg_error;
@@ -112,7 +112,8 @@ class ArmControllerTest : public ::testing::Test {
 };
 
 TEST_F(ArmControllerTest, WithoutACommandItHoldsTheArmAgainstGravity) {
-  const ArmControllerOutput& out = controller_->Step(state_, nullptr, sag_command_t{}, state_.utime);
+  const ArmControllerOutput& out =
+      controller_->Step(state_, nullptr, sag_command_t{}, state_.utime);
   EXPECT_EQ(out.status.mode, int8_t{arm_status_t::MODE_NO_COMMAND});
   EXPECT_EQ(out.arm.utime, state_.utime);
   const ArmVector g = arm_->GravityTorque(config_.home_q);  // trunk level: gravity -z in A
@@ -170,7 +171,7 @@ TEST_F(ArmControllerTest, WristCircleIsACartesianImpedanceOnJoints124) {
   EXPECT_NEAR(out.arm.tau_ff[0], g[0] + tau124[0], 1e-9);
   EXPECT_NEAR(out.arm.tau_ff[1], g[1] + tau124[1], 1e-9);
   EXPECT_NEAR(out.arm.tau_ff[3], g[3] + tau124[2], 1e-9);
-  EXPECT_DOUBLE_EQ(out.arm.kp[0], 0.0);  // no joint PD on the impedance joints
+  EXPECT_DOUBLE_EQ(out.arm.kp[0], 0.0);                   // no joint PD on the impedance joints
   EXPECT_DOUBLE_EQ(out.arm.q_des[2], config_.home_q[2]);  // joint 3 held
   EXPECT_DOUBLE_EQ(out.arm.kp[2], config_.joint_kp[2]);
   EXPECT_FALSE(out.status.at_left_limit);
@@ -196,9 +197,9 @@ TEST_F(ArmControllerTest, VisualServoingMovesTheWristTargetsAndHoldsWhenStale) {
   ArmVector q = config_.home_q;
   arm_->ForwardKinematics(q, &kin);
   const auto J_C = servoing::CameraWristJacobian(*arm_, kin);
-  const auto L = servoing::ComputeInteractionMatrix(d.target_center_norm[0],
-                                                    d.target_center_norm[1], d.target_depth,
-                                                    kin.pose(ArmFrame::kCamera).linear());
+  const auto L =
+      servoing::ComputeInteractionMatrix(d.target_center_norm[0], d.target_center_norm[1],
+                                         d.target_depth, kin.pose(ArmFrame::kCamera).linear());
   const Vector3d qd(out->arm.qd_des[4], out->arm.qd_des[5], out->arm.qd_des[6]);
   const Vector3d e = servoing::Features(d.target_center_norm[0], d.target_center_norm[1],
                                         kin.pose(ArmFrame::kCamera).linear());

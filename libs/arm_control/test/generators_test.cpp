@@ -35,8 +35,10 @@ TEST(Geometry, AnglesAndSteps) {
   EXPECT_NEAR(YawOf(PlanarPose(0, 0, 0.7).linear()), 0.7, 1e-12);
   const Matrix3d pitched = Eigen::AngleAxisd(0.2, Vector3d::UnitY()).toRotationMatrix();
   EXPECT_NEAR(PitchOf(pitched), 0.2, 1e-12);  // + = nose down
-  EXPECT_TRUE(StepToward(Vector3d(0, 0, 0), Vector3d(3, 4, 0), 1.0).isApprox(Vector3d(0.6, 0.8, 0)));
-  EXPECT_TRUE(StepToward(Vector3d(0, 0, 0), Vector3d(0.3, 0.4, 0), 1.0).isApprox(Vector3d(0.3, 0.4, 0)));
+  EXPECT_TRUE(
+      StepToward(Vector3d(0, 0, 0), Vector3d(3, 4, 0), 1.0).isApprox(Vector3d(0.6, 0.8, 0)));
+  EXPECT_TRUE(
+      StepToward(Vector3d(0, 0, 0), Vector3d(0.3, 0.4, 0), 1.0).isApprox(Vector3d(0.3, 0.4, 0)));
   EXPECT_DOUBLE_EQ(StepToward(1.0, -2.0, 0.5), 0.5);
 }
 

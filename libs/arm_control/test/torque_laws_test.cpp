@@ -50,9 +50,8 @@ TEST(TorqueLaws, OrientationErrorIsTheRotationVector) {
 
 TEST(TorqueLaws, EeOrientationTorque) {
   const Matrix3d R_des = Eigen::AngleAxisd(0.2, Vector3d::UnitZ()).toRotationMatrix();
-  const Vector3d tau =
-      EeOrientationTorque(Matrix3d::Identity(), R_des, Matrix3d::Identity(), Vector3d(0, 0, 0.5),
-                          10, 1);
+  const Vector3d tau = EeOrientationTorque(Matrix3d::Identity(), R_des, Matrix3d::Identity(),
+                                           Vector3d(0, 0, 0.5), 10, 1);
   EXPECT_NEAR(tau[2], 1.5, 1e-12);  // 10 * 0.2 - 1 * 0.5
   EXPECT_NEAR(tau[0], 0.0, 1e-12);
 }

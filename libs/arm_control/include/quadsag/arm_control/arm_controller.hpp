@@ -43,10 +43,10 @@ struct ArmControllerOutput {
 
 struct ArmControllerCounters {
   int64_t ticks = 0;
-  int64_t bad_states = 0;        // non-finite ROBOT_STATE fields: held instead
-  int64_t stale_detections = 0;  // ticks with a servoing/base unit and no fresh detection
-  int64_t no_command_ticks = 0;  // ticks without a fresh SAG_COMMAND
-  int64_t torque_clamps = 0;     // ticks where tau_ff hit a limit
+  int64_t bad_states = 0;          // non-finite ROBOT_STATE fields: held instead
+  int64_t stale_detections = 0;    // ticks with a servoing/base unit and no fresh detection
+  int64_t no_command_ticks = 0;    // ticks without a fresh SAG_COMMAND
+  int64_t torque_clamps = 0;       // ticks where tau_ff hit a limit
   int64_t non_finite_outputs = 0;  // replaced by the hold command (should stay 0)
   int64_t stale_state_holds = 0;
 };

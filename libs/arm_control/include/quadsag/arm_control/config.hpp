@@ -12,15 +12,15 @@ namespace quadsag::arm_control {
 using model::ArmVector;
 
 struct ServoConfig {
-  double gain = 2.0;             // IBVS lambda, 1/s
+  double gain = 2.0;  // IBVS lambda, 1/s
   double pinv_damping = 1e-3;
-  double max_joint_rate = 1.0;   // rad/s
-  double max_target_lead = 0.25; // rad
-  double default_depth = 1.0;    // m, when the detection has no depth
+  double max_joint_rate = 1.0;        // rad/s
+  double max_target_lead = 0.25;      // rad
+  double default_depth = 1.0;         // m, when the detection has no depth
   bool feature_space_mapping = true;  // false: J^+ (v_c - v_other) in twist space
   Eigen::Vector3d kp{25, 25, 12};     // joint PD on joints 5, 6, 7, N m/rad
   Eigen::Vector3d kd{2.0, 2.0, 1.0};  // N m s/rad
-  double reached_error = 0.03;   // normalised feature error norm counted as centred
+  double reached_error = 0.03;        // normalised feature error norm counted as centred
 
   servoing::IbvsOptions Options() const;
   template <class A>
@@ -49,7 +49,7 @@ struct ArmControlConfig {
   ArmVector home_q = (ArmVector() << 0, 0.26, 3.14, -2.27, 0, 0.26, 1.57).finished();
   ArmVector joint_kp = (ArmVector() << 200, 200, 120, 120, 25, 25, 12).finished();
   ArmVector joint_kd = (ArmVector() << 20, 20, 10, 10, 2, 2, 1).finished();
-  double joint_tolerance = 0.03;     // rad, home posture reached
+  double joint_tolerance = 0.03;       // rad, home posture reached
   double joint_speed_tolerance = 0.1;  // rad/s
   // Joint-space PD units use the driver's joint PD (same law, evaluated at 1 kHz with implicit
   // damping); false: the PD torque is computed here and sent as tau_ff.
@@ -58,10 +58,10 @@ struct ArmControlConfig {
   ArmVector driver_damping = (ArmVector() << 2, 2, 2, 2, 0.3, 0.3, 0.2).finished();
 
   // ---- wrist Cartesian impedance (joints 1, 2, 4; joint 3 held by joint PD)
-  double wrist_kp = 800;   // N/m
-  double wrist_kd = 60;    // N s/m
-  double wrist_speed = 0.2;          // m/s, target rate limit
-  double wrist_tolerance = 0.02;     // m
+  double wrist_kp = 800;          // N/m
+  double wrist_kd = 60;           // N s/m
+  double wrist_speed = 0.2;       // m/s, target rate limit
+  double wrist_tolerance = 0.02;  // m
   // Search circle about A: radius and height from the wrist at home_q.
   double wrist_left_limit = 1.75;    // rad
   double wrist_right_limit = -1.75;  // rad
@@ -69,21 +69,21 @@ struct ArmControlConfig {
   double azimuth_tolerance = 0.05;   // rad
 
   // ---- end-effector Cartesian impedance (joints 5, 6, 7), orientation
-  double ee_kp = 12;      // N m/rad
-  double ee_kd = 1.0;     // N m s/rad
-  double look_down_angle = 0.70;     // rad below the horizon for ARM_EE_HEIGHT_ROLL / LOOK_BACK
-  double look_back_angle = 1.6;      // rad the view turns beyond the wrist azimuth
-  double look_back_rate = 0.5;       // rad/s
-  double ee_tolerance = 0.06;        // rad
+  double ee_kp = 12;              // N m/rad
+  double ee_kd = 1.0;             // N m s/rad
+  double look_down_angle = 0.70;  // rad below the horizon for ARM_EE_HEIGHT_ROLL / LOOK_BACK
+  double look_back_angle = 1.6;   // rad the view turns beyond the wrist azimuth
+  double look_back_rate = 0.5;    // rad/s
+  double ee_tolerance = 0.06;     // rad
 
   // ---- grasp: wrist height, approach, pose impedance on all joints (tool centre)
-  double wrist_above_grasp = 0.25;   // m, wrist height above the grasp for ARM_WRIST_ADJUST_HEIGHT
-  double min_wrist_radius = 0.25;    // m from A's z axis: as close to the trunk as allowed
-  double min_wrist_height = -0.10;   // m in A
-  double pose_kp_position = 600, pose_kd_position = 50;   // N/m, N s/m
-  double pose_kp_rotation = 25, pose_kd_rotation = 2.0;   // N m/rad, N m s/rad
+  double wrist_above_grasp = 0.25;  // m, wrist height above the grasp for ARM_WRIST_ADJUST_HEIGHT
+  double min_wrist_radius = 0.25;   // m from A's z axis: as close to the trunk as allowed
+  double min_wrist_height = -0.10;  // m in A
+  double pose_kp_position = 600, pose_kd_position = 50;  // N/m, N s/m
+  double pose_kp_rotation = 25, pose_kd_rotation = 2.0;  // N m/rad, N m s/rad
   double null_kp = 4, null_kd = 1.0;  // posture in the null space (towards home_q)
-  double grasp_speed = 0.08;         // m/s along the approach line
+  double grasp_speed = 0.08;          // m/s along the approach line
   double grasp_position_tolerance = 0.015;
   double grasp_orientation_tolerance = 0.08;
 
@@ -106,12 +106,12 @@ struct ArmControlConfig {
   double gripper_open_opening = 0.085;  // m
   double default_grip_force = 40;       // N when SAG_COMMAND gives none
   double min_grip_force = 20, max_grip_force = 235;
-  double object_min_opening = 0.005;    // m: closed but wider than this holds something
+  double object_min_opening = 0.005;  // m: closed but wider than this holds something
 
   // ---- limits and stale state
-  double torque_margin = 1.0;        // fraction of the effort limits tau_ff may use
-  double hold_kp = 30;               // N m/rad, stale/bad state hold
-  double hold_kd = 4;                // N m s/rad
+  double torque_margin = 1.0;  // fraction of the effort limits tau_ff may use
+  double hold_kp = 30;         // N m/rad, stale/bad state hold
+  double hold_kd = 4;          // N m s/rad
 
   ServoConfig servo;
 
@@ -160,8 +160,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("null_kd", &null_kd, Bounds{0.0, 1e2});
   a->VisitOptional("grasp_speed", &grasp_speed, Bounds{1e-3, 1.0});
   a->VisitOptional("grasp_position_tolerance", &grasp_position_tolerance, Bounds{1e-4, 0.2});
-  a->VisitOptional("grasp_orientation_tolerance", &grasp_orientation_tolerance,
-                   Bounds{1e-4, 1.0});
+  a->VisitOptional("grasp_orientation_tolerance", &grasp_orientation_tolerance, Bounds{1e-4, 1.0});
   a->VisitOptional("maintain_kp", &maintain_kp, Bounds{0.0, 20.0});
   a->VisitOptional("yaw_kp", &yaw_kp, Bounds{0.0, 20.0});
   a->VisitOptional("max_yaw_rate", &max_yaw_rate, Bounds{0.0, 3.0});

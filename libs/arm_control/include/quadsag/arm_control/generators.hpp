@@ -3,10 +3,9 @@
 // SAG_COMMAND unit becomes active, Step() once per tick with what it needs, and a `reached`
 // flag. Arm generators give targets in the arm base frame A; base generators give a twist in B
 // (the controller sums them into BASE_COMMAND). No allocation, no I/O.
-#include <optional>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 
 namespace quadsag::arm_control {
 
@@ -14,8 +13,7 @@ double WrapAngle(double a);  // to (-pi, pi]
 double YawOf(const Eigen::Matrix3d& R_WB);
 double PitchOf(const Eigen::Matrix3d& R_WB);
 // Moves `from` towards `to` by at most max_step (Euclidean).
-Eigen::Vector3d StepToward(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
-                           double max_step);
+Eigen::Vector3d StepToward(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double max_step);
 double StepToward(double from, double to, double max_step);
 
 // Orientation of a level camera (optical z along the view, x horizontal to the right, y down)
@@ -26,7 +24,7 @@ Eigen::Matrix3d LevelCameraRotation(double yaw, double down);
 struct WristCircle {
   double radius = 0.3;
   double height = 0.4;
-  double left_limit = 1.75;    // rad, azimuth in A
+  double left_limit = 1.75;  // rad, azimuth in A
   double right_limit = -1.75;
   Eigen::Vector3d Point(double azimuth) const;
   double Clamp(double azimuth) const;
@@ -120,8 +118,8 @@ class EeLookBackGenerator {
 
 // Home posture (all joints): reached when every joint is within tolerance and slow.
 bool PostureReached(const Eigen::Matrix<double, 7, 1>& q, const Eigen::Matrix<double, 7, 1>& qd,
-                    const Eigen::Matrix<double, 7, 1>& q_des, unsigned joint_mask,
-                    double tolerance, double speed_tolerance);
+                    const Eigen::Matrix<double, 7, 1>& q_des, unsigned joint_mask, double tolerance,
+                    double speed_tolerance);
 
 // ARM_GRASP_POSE: tool-centre trajectory in W, a straight line from the start to the pre-grasp
 // (orientation slerped to the grasp's), then to the grasp.
@@ -186,8 +184,8 @@ class RotateYawPiGenerator {
 
 // Geometry of the object relative to the end-effector in the base xy plane.
 struct EeObjectGeometry {
-  double distance = 0;  // m
-  double yaw_error = 0; // rad, bearing of the object from the EE (0 = straight ahead of B)
+  double distance = 0;   // m
+  double yaw_error = 0;  // rad, bearing of the object from the EE (0 = straight ahead of B)
 };
 EeObjectGeometry ComputeEeObject(const Eigen::Vector3d& p_B_ee, const Eigen::Vector3d& p_B_object);
 

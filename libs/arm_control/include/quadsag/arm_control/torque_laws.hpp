@@ -28,8 +28,8 @@ Eigen::Vector3d WristImpedanceTorque(const Eigen::Matrix3d& J_w, const Eigen::Ve
 // End-effector orientation impedance on joints 5, 6, 7: J_rot (3x3, angular rows of the EE
 // Jacobian of joints 5-7), desired and current orientation, EE angular velocity.
 Eigen::Vector3d EeOrientationTorque(const Eigen::Matrix3d& J_rot, const Eigen::Matrix3d& R_des,
-                                    const Eigen::Matrix3d& R, const Eigen::Vector3d& w,
-                                    double kp, double kd);
+                                    const Eigen::Matrix3d& R, const Eigen::Vector3d& w, double kp,
+                                    double kd);
 
 struct PoseImpedanceGains {
   double kp_position = 600, kd_position = 50;
@@ -41,8 +41,8 @@ struct PoseImpedanceGains {
 // Pose impedance on all joints for a frame with Jacobian J (6x7, linear on top, in A):
 //   tau = J^T (K e + D (V_des - J qd)) + (I - J^+ J)^T (null_kp (q_rest - q) - null_kd qd).
 ArmVector PoseImpedanceTorque(const model::ArmJacobian& J, const Eigen::Isometry3d& X_des,
-                              const Eigen::Isometry3d& X, const Vector6d& V_des,
-                              const ArmVector& q, const ArmVector& qd, const ArmVector& q_rest,
+                              const Eigen::Isometry3d& X, const Vector6d& V_des, const ArmVector& q,
+                              const ArmVector& qd, const ArmVector& q_rest,
                               const PoseImpedanceGains& gains);
 
 // Clamps each joint to +-limit * margin; non-finite entries become 0. Returns true if any
