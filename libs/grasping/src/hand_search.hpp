@@ -1,0 +1,54 @@
+#pragma once
+// One hand orientation at one sample point, slid along its approach: collision with the cloud,
+// the obstacles and the ground plane; points between the fingers; antipodal contacts; reach.
+#include <Eigen/Core>
+#include <vector>
+
+#include "cloud_processing.hpp"
+#include "quadsag/grasping/params.hpp"
+
+namespace quadsag::grasping::internal {
+
+struct SearchContext {
+  const HandGeometry* hand = nullptr;
+  const GraspParams* params = nullptr;
+  Eigen::Vector3d p_W_camera = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_W_robot = Eigen::Vector3d::Zero();
+};
+
+struct Contact {
+  Eigen::Vector3d point_W;
+  Eigen::Vector3d normal_W;
+  int side;  // -1: the surface the -y finger touches, +1: the +y finger
+};
+
+struct HandCandidate {
+  Eigen::Matrix3d R_WG = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_W_tcp = Eigen::Vector3d::Zero();
+  double width = 0;
+  double antipodal = 0;
+  double score = 0;
+  int points_between = 0;
+  bool left_observed = false, right_observed = false;  // contacts seen (not assumed)
+};
+
+enum class Reject { kNone, kReach, kTooWide, kCollision, kFewPoints, kAntipodal };
+
+class HandSearch {
+ public:
+  // Evaluates the hand with rotation R_WG whose tool centre point starts at `origin`, is
+  // re-centred along y on the object and slid along x by each of the uniform `slides`.
+  // On kNone fills *out with the best slide. *width_estimate is the object's extent along y in
+  // the finger slab (0 if nothing was there). `contacts` (optional) receives the contacts.
+  Reject Evaluate(const ProcessedCloud& cloud, const SearchContext& ctx,
+                  const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WG, double slide_min,
+                  double slide_step, int num_slides, HandCandidate* out, double* width_estimate,
+                  std::vector<Contact>* contacts = nullptr);
+
+ private:
+  Eigen::Matrix3Xf local_obj_, local_obs_;
+  std::vector<int> collide_diff_, between_diff_;
+  std::vector<int> between_points_;
+};
+
+}  // namespace quadsag::grasping::internal
