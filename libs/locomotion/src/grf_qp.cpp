@@ -60,6 +60,7 @@ void GrfQp::Bounds(const GrfProblem& problem, QpVector* lo, QpVector* hi) const 
 
 GrfStatus GrfQp::Solve(const GrfProblem& problem, GrfSolution* solution) {
   *solution = GrfSolution{};
+  for (Eigen::Vector3d& f : solution->f_W) f.setZero();
   bool finite = problem.wrench_W.allFinite();
   int stance_count = 0;
   for (int foot = 0; foot < kQpFeet; ++foot) {
@@ -158,6 +159,7 @@ GrfStatus GrfQp::Solve(const GrfProblem& problem, GrfSolution* solution) {
   x = x.cwiseMax(lo).cwiseMin(hi);
   if (!x.allFinite()) {
     *solution = GrfSolution{};
+    for (Eigen::Vector3d& f : solution->f_W) f.setZero();
     return solution->status = GrfStatus::kInvalidInput;
   }
 
