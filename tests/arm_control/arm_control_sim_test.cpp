@@ -343,11 +343,13 @@ TEST(ArmControlSim, SearchMotionsRunInOrderWithinLimits) {
     int8_t side;
     double max_seconds;
   };
+  // The wrist circles with the camera kept level and looking outwards (Height and Roll Arm EE).
+  const int32_t kCircle = int32_t{Cmd::ARM_WRIST_CIRCLE} | Cmd::ARM_EE_HEIGHT_ROLL;
   const Phase phases[] = {
       {"home", Cmd::ARM_HOME_POSTURE, 0, 0, 3},
-      {"circle left", Cmd::ARM_WRIST_CIRCLE, 0, +1, 8},
+      {"circle left", kCircle, 0, +1, 8},
       {"look back left", Cmd::ARM_EE_LOOK_BACK, 0, +1, 6},
-      {"circle right", Cmd::ARM_WRIST_CIRCLE, 0, -1, 14},
+      {"circle right", kCircle, 0, -1, 14},
       {"look back right", Cmd::ARM_EE_LOOK_BACK, 0, -1, 6},
       {"home + rotate pi", Cmd::ARM_HOME_POSTURE, Cmd::BASE_ROTATE_YAW_PI, 0, 3},
   };
@@ -368,7 +370,7 @@ TEST(ArmControlSim, SearchMotionsRunInOrderWithinLimits) {
     for (; k < static_cast<int>(p.max_seconds * 1000) && !done; ++k) {
       const auto& out = h.Tick(sag);
       const auto& s = out.status;
-      if (p.arm_units == Cmd::ARM_WRIST_CIRCLE)
+      if (p.arm_units == kCircle)
         done = p.side > 0 ? s.at_left_limit : s.at_right_limit;
       else
         done = (s.reached & p.arm_units) != 0 && k > 200;
