@@ -57,7 +57,8 @@ TEST(LocomotionSim, TrotsInPlaceForAMinute) {
   bool fell = false;
   h.Run(60.0, [&](double t) {
     if (std::lround(t * 1000) % 20 == 0) {
-      for (const Eigen::Vector3d& p : h.FeetInWorld()) max_foot_lift = std::max(max_foot_lift, p.z());
+      for (const Eigen::Vector3d& p : h.FeetInWorld())
+        max_foot_lift = std::max(max_foot_lift, p.z());
     }
     Eigen::Vector3d d = h.p_WB() - start;
     d.z() = 0;
@@ -66,8 +67,10 @@ TEST(LocomotionSim, TrotsInPlaceForAMinute) {
     fell = fell || h.fallen();
   });
   max_tilt = std::max(std::abs(h.roll()), std::abs(h.pitch()));
-  std::printf("trot in place: max drift %.3f m, min height %.3f m, final tilt %.3f rad, "
-              "highest foot centre %.3f m\n", max_drift, min_h, max_tilt, max_foot_lift);
+  std::printf(
+      "trot in place: max drift %.3f m, min height %.3f m, final tilt %.3f rad, "
+      "highest foot centre %.3f m\n",
+      max_drift, min_h, max_tilt, max_foot_lift);
   EXPECT_GT(max_foot_lift, 0.07);  // the feet really swing
   EXPECT_FALSE(fell);
   EXPECT_LT(max_drift, 0.2);
@@ -253,4 +256,3 @@ TEST(LocomotionSim, DampCommandGivesDamping) {
 
 }  // namespace
 }  // namespace quadsag::locomotion::testing
-

@@ -2,13 +2,12 @@
 // The real ODE simulator with the trunk controller in the loop, for the integration tests:
 // 1 kHz physics and low-level law, the controller every 4th step (250 Hz on the robot clock),
 // the arm held by a joint PD with gravity compensation.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "quadsag/locomotion/trunk_controller.hpp"
 #include "quadsag/sim/world.hpp"

@@ -1,8 +1,7 @@
 #include "quadsag/locomotion/swing.hpp"
 
-#include <algorithm>
-
 #include <Eigen/Geometry>
+#include <algorithm>
 
 namespace quadsag::locomotion {
 

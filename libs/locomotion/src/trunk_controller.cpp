@@ -1,9 +1,8 @@
 #include "quadsag/locomotion/trunk_controller.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Cholesky>
 
 #include "quadsag/locomotion/swing.hpp"
 
@@ -83,8 +82,8 @@ void TrunkController::Reset() {
 }
 
 bool TrunkController::ReadState(const robot_state_t& s) {
-  if (!AllFinite(s.p_WB) || !AllFinite(s.quat_WB) || !AllFinite(s.v_WB_W) ||
-      !AllFinite(s.w_WB_B) || !AllFinite(s.leg_q) || !AllFinite(s.leg_qd) || !AllFinite(s.arm_q)) {
+  if (!AllFinite(s.p_WB) || !AllFinite(s.quat_WB) || !AllFinite(s.v_WB_W) || !AllFinite(s.w_WB_B) ||
+      !AllFinite(s.leg_q) || !AllFinite(s.leg_qd) || !AllFinite(s.arm_q)) {
     return false;
   }
   Eigen::Quaterniond quat(s.quat_WB[0], s.quat_WB[1], s.quat_WB[2], s.quat_WB[3]);
@@ -177,8 +176,8 @@ void TrunkController::UpdateReferences(const Command& cmd, double dt) {
     yaw_ref_ = WrapAngle(yaw_ref_ + wz_ref_ * dt);
   }
   const double max_yaw_err = config_.base.max_yaw_error;
-  yaw_ref_ = WrapAngle(kin_.yaw + std::clamp(WrapAngle(yaw_ref_ - kin_.yaw), -max_yaw_err,
-                                             max_yaw_err));
+  yaw_ref_ =
+      WrapAngle(kin_.yaw + std::clamp(WrapAngle(yaw_ref_ - kin_.yaw), -max_yaw_err, max_yaw_err));
 
   const Eigen::Vector3d v_target_W = RotZ(yaw_ref_) * Eigen::Vector3d(cmd.vx, cmd.vy, 0);
   const Eigen::Vector3d dv = v_target_W - v_ref_W_;
@@ -260,7 +259,8 @@ void TrunkController::FillLeg(int leg, const Eigen::Vector3d& q_des, const Eigen
   }
 }
 
-Eigen::Vector3d TrunkController::SqueezeForce(int leg, const std::array<bool, kLegs>& stance) const {
+Eigen::Vector3d TrunkController::SqueezeForce(int leg,
+                                              const std::array<bool, kLegs>& stance) const {
   // Only on four feet: left and right pairs at the same x cancel in force and moment.
   for (int l = 0; l < kLegs; ++l) {
     if (!stance[l]) return Eigen::Vector3d::Zero();
@@ -330,10 +330,10 @@ leg_command_t TrunkController::Step(const robot_state_t& state, const base_comma
 
   const int64_t timeout_us = static_cast<int64_t>(safety.stale_timeout * 1e6);
   status_.state_stale = utime - state.utime > timeout_us;
-  const bool command_valid =
-      command.gait >= base_command_t::GAIT_STAND && command.gait <= base_command_t::GAIT_DAMP &&
-      AllFinite(command.v_B) && AllFinite(command.w_B) && std::isfinite(command.body_height) &&
-      std::isfinite(command.roll) && std::isfinite(command.pitch);
+  const bool command_valid = command.gait >= base_command_t::GAIT_STAND &&
+                             command.gait <= base_command_t::GAIT_DAMP && AllFinite(command.v_B) &&
+                             AllFinite(command.w_B) && std::isfinite(command.body_height) &&
+                             std::isfinite(command.roll) && std::isfinite(command.pitch);
   status_.command_stale = !command_valid || std::abs(state.utime - command.utime) > timeout_us;
   const bool stale = status_.state_stale || status_.command_stale;
   if (stale) ++status_.stale_ticks;
@@ -352,8 +352,9 @@ leg_command_t TrunkController::Step(const robot_state_t& state, const base_comma
   status_.trotting = gait_.trotting();
   if (stale) {
     status_.mode = ControllerMode::kStaleHold;
-    status_.detail = status_.state_stale ? "stale ROBOT_STATE: holding a stand"
-                                         : "stale or invalid BASE_COMMAND: holding a stand";
+    status_.detail = status_.state_stale
+                         ? "stale ROBOT_STATE: holding a stand"
+                         : "stale, missing or invalid BASE_COMMAND: holding a stand";
   } else {
     status_.mode = gait_.trotting() ? ControllerMode::kTrot : ControllerMode::kStand;
   }

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <random>
 
@@ -211,9 +210,9 @@ QpVector SolveByProjectedGradient(const GrfQp& qp, const GrfProblem& problem) {
 double Objective(const GrfQp& qp, const GrfProblem& problem, const QpVector& beta) {
   const QpConfig& c = qp.config();
   const Vector6d e = qp.WrenchMap(problem) * beta - problem.wrench_W;
-  return 0.5 * (c.force_weight * e.head<3>().squaredNorm() +
-                c.torque_weight * e.tail<3>().squaredNorm() +
-                c.regularization * beta.squaredNorm());
+  return 0.5 *
+         (c.force_weight * e.head<3>().squaredNorm() + c.torque_weight * e.tail<3>().squaredNorm() +
+          c.regularization * beta.squaredNorm());
 }
 
 // With the default (tiny) regularization the objective is nearly flat along internal forces, so

@@ -26,7 +26,8 @@ TEST(SwingTrajectory, PeaksAtTheHeightMidSwing) {
   EXPECT_NEAR(mid.p_W.x(), 0.1, 1e-12);
   EXPECT_NEAR(mid.v_W.z(), 0.0, 1e-12);
   double highest = 0;
-  for (int i = 0; i <= 100; ++i) highest = std::max(highest, SwingTrajectory(p0, p1, 0.1, 0.2, i / 100.0).p_W.z());
+  for (int i = 0; i <= 100; ++i)
+    highest = std::max(highest, SwingTrajectory(p0, p1, 0.1, 0.2, i / 100.0).p_W.z());
   EXPECT_NEAR(highest, 0.12, 1e-9);
 }
 

@@ -55,7 +55,8 @@ TEST_F(TrunkControllerTest, ConfigLoadsAndValidates) {
 TEST_F(TrunkControllerTest, StandingCarriesTheWholeRobot) {
   leg_command_t cmd{};
   for (int k = 0; k < 10; ++k) {
-    cmd = controller_.Step(State(4000 * k), Command(base_command_t::GAIT_STAND, 4000 * k), 4000 * k);
+    cmd =
+        controller_.Step(State(4000 * k), Command(base_command_t::GAIT_STAND, 4000 * k), 4000 * k);
   }
   EXPECT_EQ(cmd.utime, 36000);
   ExpectFinite(cmd);
@@ -75,8 +76,8 @@ TEST_F(TrunkControllerTest, TrotSwingsDiagonalPairsWithStiffGains) {
     ExpectFinite(cmd);
     if (cmd.kp[3] == config_.legs.swing_kp) {  // RF swinging
       saw_swing_pair_b = true;
-      EXPECT_EQ(cmd.kp[6], config_.legs.swing_kp);    // LH with it
-      EXPECT_EQ(cmd.kp[0], config_.legs.stance_kp);   // LF stands
+      EXPECT_EQ(cmd.kp[6], config_.legs.swing_kp);   // LH with it
+      EXPECT_EQ(cmd.kp[0], config_.legs.stance_kp);  // LF stands
     }
     if (cmd.kp[0] == config_.legs.swing_kp) saw_swing_pair_a = true;
   }

@@ -1,16 +1,15 @@
 #pragma once
 // Trunk controller settings (configs/controllers/trunk_controller.yaml documents the values).
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "quadsag/config/yaml_reader.hpp"
 
 namespace quadsag::locomotion {
 
 struct GaitConfig {
-  double period = 0.5;        // s, one full trot cycle
-  double duty_factor = 0.6;   // stance share of a cycle; > 0.5 so both pairs overlap briefly
+  double period = 0.5;       // s, one full trot cycle
+  double duty_factor = 0.6;  // stance share of a cycle; > 0.5 so both pairs overlap briefly
   template <class A>
   void Serialize(A* a) {
     a->Visit("period", &period, config::Bounds{0.2, 2.0});
@@ -33,8 +32,8 @@ struct SwingConfig {
 // Base PD in the yaw-aligned frame (x forward, y left, z up). Position gains are accelerations
 // per metre (scaled by the whole robot's mass); orientation gains are torques.
 struct BaseGainsConfig {
-  Eigen::Vector3d kp_position{60, 60, 200};     // 1/s^2
-  Eigen::Vector3d kd_position{15, 15, 30};      // 1/s
+  Eigen::Vector3d kp_position{60, 60, 200};       // 1/s^2
+  Eigen::Vector3d kd_position{15, 15, 30};        // 1/s
   Eigen::Vector3d kp_orientation{600, 900, 400};  // N m / rad (roll, pitch, yaw)
   Eigen::Vector3d kd_orientation{60, 90, 60};     // N m s / rad
   double max_position_error = 0.10;  // m, horizontal tracking error the reference may run ahead
@@ -51,12 +50,12 @@ struct BaseGainsConfig {
 };
 
 struct QpConfig {
-  double friction = 0.6;            // pyramid coefficient (below the real ground's 0.8)
-  double min_normal_force = 10;     // N per stance foot
-  double max_normal_force = 1000;   // N per stance foot
-  double force_weight = 1.0;        // on the force rows of the wrench residual
-  double torque_weight = 10.0;      // on the torque rows
-  double regularization = 1e-4;     // on the edge coefficients, keeps the solution unique
+  double friction = 0.6;           // pyramid coefficient (below the real ground's 0.8)
+  double min_normal_force = 10;    // N per stance foot
+  double max_normal_force = 1000;  // N per stance foot
+  double force_weight = 1.0;       // on the force rows of the wrench residual
+  double torque_weight = 10.0;     // on the torque rows
+  double regularization = 1e-4;    // on the edge coefficients, keeps the solution unique
   int max_iterations = 60;
   template <class A>
   void Serialize(A* a) {
@@ -71,9 +70,9 @@ struct QpConfig {
 };
 
 struct LegGainsConfig {
-  double swing_kp = 400, swing_kd = 12;    // joint PD on the swing trajectory
-  double stance_kp = 60, stance_kd = 4;    // light PD towards the stance IK targets
-  double damping_kd = 20;                  // damping mode: kp = 0, tau_ff = 0
+  double swing_kp = 400, swing_kd = 12;  // joint PD on the swing trajectory
+  double stance_kp = 60, stance_kd = 4;  // light PD towards the stance IK targets
+  double damping_kd = 20;                // damping mode: kp = 0, tau_ff = 0
   // Send tau_ff folded into the PD target (q_des += tau_ff / kp, tau_ff = 0): the same law, but
   // the simulator then applies it through its implicit joint motor.
   bool implicit_feedforward = false;
@@ -106,14 +105,14 @@ struct SafetyConfig {
 
 // Command limits: the controller clamps what it is asked for.
 struct CommandLimitsConfig {
-  double nominal_height = 0.596;   // m, used when base_command_t.body_height <= 0
+  double nominal_height = 0.596;  // m, used when base_command_t.body_height <= 0
   double min_height = 0.45, max_height = 0.65;
   double max_vx = 0.6, max_vy = 0.3, max_yaw_rate = 0.8;  // m/s, m/s, rad/s
-  double max_roll = 0.2, max_pitch = 0.3;                  // rad
-  double height_rate = 0.15;       // m/s, how fast the height reference moves
-  double attitude_rate = 0.4;      // rad/s, how fast roll/pitch references move
-  double accel = 1.0;              // m/s^2, velocity reference ramp
-  double yaw_accel = 2.0;          // rad/s^2
+  double max_roll = 0.2, max_pitch = 0.3;                 // rad
+  double height_rate = 0.15;   // m/s, how fast the height reference moves
+  double attitude_rate = 0.4;  // rad/s, how fast roll/pitch references move
+  double accel = 1.0;          // m/s^2, velocity reference ramp
+  double yaw_accel = 2.0;      // rad/s^2
   template <class A>
   void Serialize(A* a) {
     a->Visit("nominal_height", &nominal_height, config::Bounds{0.1, 1.5});

@@ -12,9 +12,8 @@
 // strictly convex box-constrained QP. It is solved exactly by a primal active-set method on
 // fixed-size matrices: no allocation, finite termination, deterministic. Ceres gives the
 // reference solution in the tests.
-#include <array>
-
 #include <Eigen/Core>
+#include <array>
 
 #include "quadsag/locomotion/config.hpp"
 
@@ -31,14 +30,14 @@ using WrenchMatrix = Eigen::Matrix<double, 6, kQpVars>;
 struct GrfProblem {
   std::array<bool, kQpFeet> stance{};
   std::array<Eigen::Vector3d, kQpFeet> r_W{};  // foot centre relative to the CoM, in W
-  Vector6d wrench_W = Vector6d::Zero();         // desired [force; torque about the CoM] in W
+  Vector6d wrench_W = Vector6d::Zero();        // desired [force; torque about the CoM] in W
 };
 
 enum class GrfStatus {
   kOk,
-  kNoStance,        // nothing to push with: all forces zero
-  kInvalidInput,    // NaN/inf in the problem: all forces zero
-  kMaxIterations,   // best iterate returned (feasible, maybe not optimal)
+  kNoStance,       // nothing to push with: all forces zero
+  kInvalidInput,   // NaN/inf in the problem: all forces zero
+  kMaxIterations,  // best iterate returned (feasible, maybe not optimal)
 };
 const char* GrfStatusName(GrfStatus status);
 

@@ -21,11 +21,10 @@
 //    (kp = 0, kd = damping_kd, tau_ff = 0), latched until Reset() or the robot clock restarts;
 //  - GAIT_DAMP commanded: damping while it is commanded;
 //  - non-finite state: damping for that tick, counted. NaN never leaves Step.
-#include <array>
-#include <cstdint>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
 
 #include "quadsag/base_command_t.hpp"
 #include "quadsag/leg_command_t.hpp"
