@@ -49,3 +49,4 @@ tracker:
 depth:
   core_fraction: 0.5    # median over the inner 50 % of the box
   min_valid_fraction: 0.1
+  surface_to_centre: {bottle: 0.035, box: 0.03, ball: 0.04, yellow_ball: 0.04}

@@ -46,12 +46,15 @@ generator:
     min_points_between: 10
     palm_clearance: 0.005
     width_clearance: 0.005
-    friction_coefficient: 0.5
-    contact_band: 0.006
+    friction_coefficient: 0.8   # rubber pads; silhouette normals lean ~25 deg to the camera
+    contact_band: 0.004
     min_contact_fraction: 0.25
-    occluded_side_quality: 0.5
+    occluded_side_quality: 0.8   # one contact seen, one assumed on a surface facing away
+    min_edge_facing: 0.25        # ... if the visible surface ends at an edge, not a silhouette
     max_approach_up: 0.3    # unit approach z at most this: never from below
     min_approach_away: -0.2 # horizontal approach . (robot -> object) at least this
+    refuse_wide_silhouette: true  # narrowest visible extent > stroke + margin: refused
+    wide_silhouette_margin: 0.02  # a box seen across its diagonal looks wider than it is
   output:
     max_grasps: 5
     pregrasp_distance: 0.10

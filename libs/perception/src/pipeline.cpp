@@ -55,6 +55,11 @@ bool DetectionPipeline::Process(const FrameInput& frame, FrameResult* result, st
   result->target_3d_valid = true;
   result->target_depth = depth->depth;
   result->p_C_target = BackProject(frame.color_intrinsics, u, v, depth->depth);
+  // The camera sees the near surface; push the point along the ray to the object's centre by
+  // the class's configured half-thickness (0 when unknown).
+  const auto offset = config_.depth.surface_to_centre.find(target.class_name);
+  if (offset != config_.depth.surface_to_centre.end() && result->p_C_target.norm() > 0)
+    result->p_C_target += offset->second * result->p_C_target.normalized();
   result->p_W_target = CameraToWorld(frame.p_WC, frame.quat_WC, result->p_C_target);
   return true;
 }

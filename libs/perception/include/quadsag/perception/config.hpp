@@ -3,6 +3,7 @@
 // Hue is in OpenCV units (0..180, i.e. degrees / 2); saturation and value are 0..255.
 #include <array>
 #include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -96,11 +97,15 @@ struct TrackerConfig {
 struct DepthConfig {
   double core_fraction = 0.5;       // side fraction of the box (centred) used for the depth
   double min_valid_fraction = 0.1;  // of core pixels with a measurement, else no 3D
+  // Per class: distance from the seen surface to the object's centre along the viewing ray
+  // (about the radius of a bottle or ball), so p_C_target/p_W_target are centres. Absent: 0.
+  std::map<std::string, double> surface_to_centre;
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("core_fraction", &core_fraction, config::Bounds{0.05, 1});
     a->Visit("min_valid_fraction", &min_valid_fraction, config::Bounds{0, 1});
+    a->VisitOptional("surface_to_centre", &surface_to_centre, config::Bounds{0, 1});
   }
 };
 
