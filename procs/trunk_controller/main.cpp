@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "quadsag_trunk_controller: %.0f Hz on the robot clock, bus %s\n",
                config.rate_hz, url.c_str());
   while (!g_stop) {
-    if (bus->Handle(100) < 0) {
+    if (bus->Handle(100) < 0 && !g_stop) {  // a signal interrupting the wait is no error
       std::fprintf(stderr, "quadsag_trunk_controller: LCM error, exiting\n");
       return 1;
     }
