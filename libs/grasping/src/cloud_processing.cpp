@@ -69,9 +69,8 @@ CloudProcessor::~CloudProcessor() = default;
 bool CloudProcessor::Process(const std::vector<Eigen::Vector3f>& object_W,
                              const std::vector<Eigen::Vector3f>& obstacles_W,
                              const Eigen::Vector3d& p_W_camera, const FilterParams& filter,
-                             const NormalParams& normal_params, int min_points,
-                             ProcessedCloud* out, double* filter_ms, double* normals_ms,
-                             std::string* why) {
+                             const NormalParams& normal_params, int min_points, ProcessedCloud* out,
+                             double* filter_ms, double* normals_ms, std::string* why) {
   Impl& s = *impl_;
   const auto start = std::chrono::steady_clock::now();
   ToPcl(object_W, s.raw.get());
@@ -94,16 +93,18 @@ bool CloudProcessor::Process(const std::vector<Eigen::Vector3f>& object_W,
   }
   ToPcl(obstacles_W, s.obstacle_raw.get());
   Cloud::Ptr obstacles = s.obstacle_voxel;
-  if (!s.obstacle_raw->empty()) s.Downsample(s.obstacle_raw, filter.obstacle_voxel_size, &obstacles);
-  else obstacles = s.obstacle_raw;
+  if (!s.obstacle_raw->empty())
+    s.Downsample(s.obstacle_raw, filter.obstacle_voxel_size, &obstacles);
+  else
+    obstacles = s.obstacle_raw;
   *filter_ms = MsSince(start);
 
   const auto normals_start = std::chrono::steady_clock::now();
   if (static_cast<int>(cleaned->size()) < min_points) {
     *normals_ms = 0;
     if (why)
-      *why = "too few object points after filtering (" + std::to_string(cleaned->size()) +
-             " < " + std::to_string(min_points) + ")";
+      *why = "too few object points after filtering (" + std::to_string(cleaned->size()) + " < " +
+             std::to_string(min_points) + ")";
     return false;
   }
   s.tree->setInputCloud(cleaned);

@@ -26,8 +26,8 @@ bool UnitQuaternion(const double* q) {
 
 bool ValidIntrinsics(const camera_intrinsics_t& k) {
   return k.width > 0 && k.height > 0 && k.width <= 16384 && k.height <= 16384 &&
-         std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) &&
-         std::isfinite(k.cy) && k.fx > 0 && k.fy > 0;
+         std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) && std::isfinite(k.cy) &&
+         k.fx > 0 && k.fy > 0;
 }
 
 Eigen::Quaterniond Quat(const double* q) {
@@ -91,10 +91,10 @@ bool DepthCropper::Extract(const camera_frame_t& f, const Box& box_color, const 
   }
   stats->pixels_in_box = (u1 - u0 + 1) * (v1 - v0 + 1);
 
-  const uint16_t d_lo = static_cast<uint16_t>(std::clamp(std::ceil(f.depth_min * 1000.0), 1.0,
-                                                         65535.0));
-  const uint16_t d_hi = static_cast<uint16_t>(std::clamp(std::floor(f.depth_max * 1000.0), 1.0,
-                                                         65535.0));
+  const uint16_t d_lo =
+      static_cast<uint16_t>(std::clamp(std::ceil(f.depth_min * 1000.0), 1.0, 65535.0));
+  const uint16_t d_hi =
+      static_cast<uint16_t>(std::clamp(std::floor(f.depth_max * 1000.0), 1.0, 65535.0));
   auto valid = [&](uint16_t d) { return d != 0 && d >= d_lo && d <= d_hi; };
 
   // Robust depth: median of the valid depths in the central part of the box.

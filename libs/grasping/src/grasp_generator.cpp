@@ -125,9 +125,8 @@ void GraspGenerator::Generate(const camera_frame_t& frame, const Box& box,
     return;
   }
   Impl& s = *impl_;
-  const bool ok =
-      s.cropper.Extract(frame, box, params.crop, params.ground, &s.frame_cloud, &result->stats,
-                        &result->failure_reason);
+  const bool ok = s.cropper.Extract(frame, box, params.crop, params.ground, &s.frame_cloud,
+                                    &result->stats, &result->failure_reason);
   result->timings.cloud_ms = MsSince(start);
   if (!ok) {
     result->timings.total_ms = MsSince(start);
@@ -141,8 +140,8 @@ void GraspGenerator::Generate(const camera_frame_t& frame, const Box& box,
 }
 
 void GraspGenerator::GenerateFromCloud(const std::vector<Eigen::Vector3f>& points_W,
-                                       const Eigen::Vector3d& p_W_camera,
-                                       const GraspParams& params, GraspResult* result) {
+                                       const Eigen::Vector3d& p_W_camera, const GraspParams& params,
+                                       GraspResult* result) {
   Reset(result);
   const auto start = Clock::now();
   std::string why;
@@ -206,6 +205,15 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
   const int n = static_cast<int>(s.cloud.points.cols());
   stats.filtered_points = n;
   stats.min_object_width = SilhouetteWidth(s.cloud.points, p_W_camera);
+  // A box seen across its diagonal looks wider than its faces are apart: allow a margin.
+  if (params.checks.refuse_wide_silhouette &&
+      stats.min_object_width > hand_.stroke + params.checks.wide_silhouette_margin) {
+    char text[160];
+    std::snprintf(text, sizeof(text), "object wider than the stroke (%.3f m > %.3f m)",
+                  stats.min_object_width, hand_.stroke);
+    result->failure_reason = text;
+    return;
+  }
 
   // Samples: a seeded partial shuffle, so a request is reproducible.
   auto phase = Clock::now();
@@ -232,7 +240,8 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
     // the curvature (a cylinder is closed across its axis).
     for (int i = 0; i < cp.normal_rotations; ++i) {
       const double a = Linspace(-cp.max_normal_rotation_deg, cp.max_normal_rotation_deg,
-                                cp.normal_rotations, i) * deg;
+                                cp.normal_rotations, i) *
+                       deg;
       const Eigen::Vector3d approach = Eigen::AngleAxisd(a, f.axis) * (-f.normal);
       s.orientations.push_back({f.point, FromApproachClosing(approach, f.axis.cross(approach))});
     }
@@ -243,8 +252,9 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
     u.normalize();
     const Eigen::Vector3d v = f.normal.cross(u);
     for (int i = 0; i < cp.face_approaches; ++i) {
-      const double a = Linspace(-cp.max_face_approach_deg, cp.max_face_approach_deg,
-                                cp.face_approaches, i) * deg;
+      const double a =
+          Linspace(-cp.max_face_approach_deg, cp.max_face_approach_deg, cp.face_approaches, i) *
+          deg;
       const Eigen::Vector3d approach = std::cos(a) * u + std::sin(a) * v;
       s.orientations.push_back({f.point, FromApproachClosing(approach, f.normal)});
     }
@@ -270,12 +280,24 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
     ++stats.hands_evaluated;
     if (width > 0) narrowest_hand = std::min(narrowest_hand, width);
     switch (r) {
-      case internal::Reject::kNone: s.candidates.push_back(candidate); break;
-      case internal::Reject::kReach: ++stats.rejected_reach; break;
-      case internal::Reject::kTooWide: ++stats.rejected_too_wide; break;
-      case internal::Reject::kCollision: ++stats.rejected_collision; break;
-      case internal::Reject::kFewPoints: ++stats.rejected_few_points; break;
-      case internal::Reject::kAntipodal: ++stats.rejected_antipodal; break;
+      case internal::Reject::kNone:
+        s.candidates.push_back(candidate);
+        break;
+      case internal::Reject::kReach:
+        ++stats.rejected_reach;
+        break;
+      case internal::Reject::kTooWide:
+        ++stats.rejected_too_wide;
+        break;
+      case internal::Reject::kCollision:
+        ++stats.rejected_collision;
+        break;
+      case internal::Reject::kFewPoints:
+        ++stats.rejected_few_points;
+        break;
+      case internal::Reject::kAntipodal:
+        ++stats.rejected_antipodal;
+        break;
     }
   }
   stats.valid_hands = static_cast<int>(s.candidates.size());
@@ -287,17 +309,17 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
     const int evaluated = stats.hands_evaluated - stats.rejected_reach;
     if (stats.min_object_width > limit || (evaluated > 0 && stats.rejected_too_wide == evaluated)) {
       std::snprintf(text, sizeof(text), "object wider than the stroke (%.3f m > %.3f m)",
-                    std::max(stats.min_object_width,
-                             narrowest_hand < 1e9 ? narrowest_hand : 0.0),
+                    std::max(stats.min_object_width, narrowest_hand < 1e9 ? narrowest_hand : 0.0),
                     hand_.stroke);
       result->failure_reason = text;
       return;
     }
     const char* lead = "no valid candidate";
-    if (evaluated == 0) lead = "no approach reachable from the robot side";
-    else if (stats.rejected_collision >= std::max({stats.rejected_few_points,
-                                                   stats.rejected_antipodal,
-                                                   stats.rejected_too_wide}))
+    if (evaluated == 0)
+      lead = "no approach reachable from the robot side";
+    else if (stats.rejected_collision >=
+             std::max(
+                 {stats.rejected_few_points, stats.rejected_antipodal, stats.rejected_too_wide}))
       lead = "no collision-free candidate";
     else if (stats.rejected_antipodal >= stats.rejected_few_points)
       lead = "no antipodal candidate";

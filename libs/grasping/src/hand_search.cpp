@@ -18,9 +18,8 @@ double LowestZ(const Eigen::Matrix3d& R, const Eigen::Vector3d& o, const Eigen::
 
 Reject HandSearch::Evaluate(const ProcessedCloud& cloud, const SearchContext& ctx,
                             const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WG,
-                            double slide_min, double slide_step, int num_slides,
-                            HandCandidate* out, double* width_estimate,
-                            std::vector<Contact>* contacts) {
+                            double slide_min, double slide_step, int num_slides, HandCandidate* out,
+                            double* width_estimate, std::vector<Contact>* contacts) {
   const HandGeometry& hand = *ctx.hand;
   const CheckParams& checks = ctx.params->checks;
   const GroundParams& ground = ctx.params->ground;
@@ -121,10 +120,14 @@ Reject HandSearch::Evaluate(const ProcessedCloud& cloud, const SearchContext& ct
   }
   const double ground_limit = ground.height + ground.hand_margin;
 
-  int best = -1, best_between = -1;
+  // Free slides with enough support, deepest first (as GPD: the fingers enclose the most and
+  // the pads reach the object's widest part rather than its near surface).
+  int free_slides[256];
+  int between_at[256];
+  int num_free = 0;
   bool any_free = false;
   int collisions = 0, between = 0;
-  for (int k = 0; k < num_slides; ++k) {
+  for (int k = 0; k < num_slides && k < 256; ++k) {
     collisions += collide_diff_[k];
     between += between_diff_[k];
     const double s = slide_min + k * slide_step;
@@ -132,79 +135,108 @@ Reject HandSearch::Evaluate(const ProcessedCloud& cloud, const SearchContext& ct
     if (ground.enabled && lowest + s * approach.z() < ground_limit) continue;
     any_free = true;
     if (between < checks.min_points_between) continue;
-    if (between >= best_between) {  // ties: the deeper slide
-      best_between = between;
-      best = k;
-    }
+    between_at[num_free] = between;
+    free_slides[num_free++] = k;
   }
   if (!any_free) return Reject::kCollision;
-  if (best < 0) return Reject::kFewPoints;
-  const double slide = slide_min + best * slide_step;
-  out->p_W_tcp = tcp0 + approach * slide;
-  out->R_WG = R_WG;
-  out->points_between = best_between;
+  if (num_free == 0) return Reject::kFewPoints;
+  for (int f = num_free - 1; f >= 0; --f) {
+    const double slide = slide_min + free_slides[f] * slide_step;
+    if (Antipodal(cloud, ctx, R_WG, tcp0 + approach * slide, slide, out, contacts)) {
+      out->p_W_tcp = tcp0 + approach * slide;
+      out->R_WG = R_WG;
+      out->points_between = between_at[f];
+      // Score: antipodal quality first, then support between the fingers, then a preference
+      // for approaching away from the robot (the arm reaches that way without folding back).
+      const double support =
+          std::min(1.0, between_at[f] / (4.0 * std::max(1, checks.min_points_between)));
+      const double away_alignment = away.norm() > 1e-6 ? approach.dot(away.normalized()) : 0.0;
+      out->score = 0.6 * out->antipodal + 0.25 * support + 0.15 * (0.5 + 0.5 * away_alignment);
+      return Reject::kNone;
+    }
+  }
+  return Reject::kAntipodal;
+}
 
-  // Antipodal contacts at the chosen slide.
+bool HandSearch::Antipodal(const ProcessedCloud& cloud, const SearchContext& ctx,
+                           const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_W_tcp,
+                           double slide, HandCandidate* out, std::vector<Contact>* contacts) {
+  const HandGeometry& hand = *ctx.hand;
+  const CheckParams& checks = ctx.params->checks;
+  const float half_width = static_cast<float>(hand.finger_half_width);
+  const float half_stroke = static_cast<float>(0.5 * hand.stroke);
+  const Eigen::Vector3d closing = R_WG.col(1);
   between_points_.clear();
   float y_lo = std::numeric_limits<float>::max(), y_hi = std::numeric_limits<float>::lowest();
-  const float pad_lo = static_cast<float>(slide + hand.pad_x_min);
-  const float pad_hi = static_cast<float>(slide + hand.pad_x_max);
+  // Width and contacts over the whole finger length: what the closing fingers meet.
+  const float reach_lo = static_cast<float>(slide + hand.finger_x_min);
+  const float reach_hi = static_cast<float>(slide + hand.finger_x_max);
   for (Eigen::Index i = 0; i < local_obj_.cols(); ++i) {
     const float x = local_obj_(0, i), y = local_obj_(1, i), z = local_obj_(2, i);
-    if (std::abs(z) > half_width || std::abs(y) >= half_stroke || x < pad_lo || x > pad_hi)
+    if (std::abs(z) > half_width || std::abs(y) >= half_stroke || x < reach_lo || x > reach_hi)
       continue;
     between_points_.push_back(static_cast<int>(i));
     y_lo = std::min(y_lo, y);
     y_hi = std::max(y_hi, y);
   }
-  if (between_points_.empty()) return Reject::kFewPoints;
+  if (between_points_.empty()) return false;
   out->width = std::min<double>(y_hi - y_lo, hand.stroke);
 
   const double cos_cone = std::cos(std::atan(checks.friction_coefficient));
   const float band = static_cast<float>(checks.contact_band);
-  const Eigen::Vector3d to_camera = (ctx.p_W_camera - out->p_W_tcp).normalized();
-  const Eigen::Vector3d closing = R_WG.col(1);
+  const Eigen::Vector3d to_camera = (ctx.p_W_camera - p_W_tcp).normalized();
   int in_cone[2] = {0, 0}, total[2] = {0, 0};
+  double facing_camera[2] = {0, 0};  // sum of |n . view ray| over a side's contacts
+  double across[2] = {0, 0};         // sum of |n . closing|
+  double alignment_sum[2] = {0, 0};  // 1 along the closing axis, 0 at the cone's edge
   if (contacts) contacts->clear();
   for (const int i : between_points_) {
     const float y = local_obj_(1, i);
     int side = -1;
-    if (y <= y_lo + band) side = 0;
-    else if (y >= y_hi - band) side = 1;
+    if (y <= y_lo + band)
+      side = 0;
+    else if (y >= y_hi - band)
+      side = 1;
     if (side < 0) continue;
     const Eigen::Vector3d n = cloud.normals.col(i).cast<double>();
+    const Eigen::Vector3d p = cloud.points.col(i).cast<double>();
+    facing_camera[side] += std::abs(n.dot((p - ctx.p_W_camera).normalized()));
+    across[side] += std::abs(n.dot(closing));
     const double outward = side == 0 ? -n.dot(closing) : n.dot(closing);
     ++total[side];
+    alignment_sum[side] += std::max(0.0, (outward - cos_cone) / (1.0 - cos_cone));
     if (outward >= cos_cone) {
       ++in_cone[side];
-      if (contacts)
-        contacts->push_back({cloud.points.col(i).cast<double>(), n, side == 0 ? -1 : 1});
+      if (contacts) contacts->push_back({p, n, side == 0 ? -1 : 1});
     }
   }
-  double quality[2];
-  bool observed[2];
+  bool observed[2], assumed[2];
+  double alignment[2];
   for (int side = 0; side < 2; ++side) {
     const double fraction = total[side] > 0 ? double(in_cone[side]) / total[side] : 0.0;
+    alignment[side] = total[side] > 0 ? alignment_sum[side] / total[side] : 0.0;
     observed[side] = fraction >= checks.min_contact_fraction;
-    // A surface facing away from the camera is invisible; its contact is assumed.
+    // A surface facing away from the camera is invisible; its contact is assumed, but only
+    // when the visible part ends at an edge: its last points lie on a face across the closing
+    // axis that still faces the camera (a box's top face at its far edge). Where it ends at a
+    // silhouette (the view ray grazes the surface, as on a cylinder) the object goes on out of
+    // sight and its width there is unknown.
     const double outward_dot_camera = (side == 0 ? -1.0 : 1.0) * closing.dot(to_camera);
-    const bool occluded = outward_dot_camera < 0.1;
-    quality[side] = observed[side] ? fraction : (occluded ? checks.occluded_side_quality : 0.0);
+    const bool ends_at_edge = total[side] > 0 &&
+                              facing_camera[side] / total[side] > checks.min_edge_facing &&
+                              across[side] / total[side] < 0.5;
+    assumed[side] = !observed[side] && outward_dot_camera < 0.1 && ends_at_edge;
   }
-  if (!(observed[0] || observed[1]) || quality[0] < checks.min_contact_fraction ||
-      quality[1] < checks.min_contact_fraction)
-    return Reject::kAntipodal;
+  // Two bands that overlap are one surface, not two contacts.
+  if (y_hi - y_lo <= 2 * band) return false;
+  if (!((observed[0] && (observed[1] || assumed[1])) || (observed[1] && assumed[0]))) return false;
   out->left_observed = observed[0];
   out->right_observed = observed[1];
-  out->antipodal = 0.5 * (quality[0] + quality[1]);
-
-  // Score: antipodal quality first, then support between the fingers, then a preference for
-  // approaching away from the robot (the arm reaches that way without folding back).
-  const double support =
-      std::min(1.0, best_between / (4.0 * std::max(1, checks.min_points_between)));
-  const double alignment = away.norm() > 1e-6 ? approach.dot(away.normalized()) : 0.0;
-  out->score = 0.6 * out->antipodal + 0.25 * support + 0.15 * (0.5 + 0.5 * alignment);
-  return Reject::kNone;
+  // Both contacts seen always rank above one seen and one assumed.
+  out->antipodal = observed[0] && observed[1] ? 0.5 + 0.25 * (alignment[0] + alignment[1])
+                                              : 0.5 * checks.occluded_side_quality *
+                                                    (observed[0] ? alignment[0] : alignment[1]);
+  return true;
 }
 
 }  // namespace quadsag::grasping::internal

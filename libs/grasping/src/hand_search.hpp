@@ -46,6 +46,11 @@ class HandSearch {
                   std::vector<Contact>* contacts = nullptr);
 
  private:
+  // Contacts and antipodal quality at one slide (local_obj_ already in the re-centred G).
+  bool Antipodal(const ProcessedCloud& cloud, const SearchContext& ctx, const Eigen::Matrix3d& R_WG,
+                 const Eigen::Vector3d& p_W_tcp, double slide, HandCandidate* out,
+                 std::vector<Contact>* contacts);
+
   Eigen::Matrix3Xf local_obj_, local_obs_;
   std::vector<int> collide_diff_, between_diff_;
   std::vector<int> between_points_;

@@ -24,8 +24,8 @@ Eigen::Matrix3d RotationEndEffectorGripper() {
 }
 
 Eigen::Isometry3d EndEffectorPose(const Grasp& grasp, const Eigen::Vector3d& p_EE_Tcp) {
-  const Eigen::Matrix3d R_W_EE = grasp.quat_WG.toRotationMatrix() *
-                                 RotationEndEffectorGripper().transpose();
+  const Eigen::Matrix3d R_W_EE =
+      grasp.quat_WG.toRotationMatrix() * RotationEndEffectorGripper().transpose();
   Eigen::Isometry3d X_W_EE = Eigen::Isometry3d::Identity();
   X_W_EE.linear() = R_W_EE;
   X_W_EE.translation() = grasp.p_W_tcp - R_W_EE * p_EE_Tcp;
@@ -35,7 +35,8 @@ Eigen::Isometry3d EndEffectorPose(const Grasp& grasp, const Eigen::Vector3d& p_E
 bool HandGeometry::FromGripper(const model::GripperDescription& g, HandGeometry* hand,
                                std::string* error) {
   if ((g.opening_axis - Eigen::Vector3d::UnitX()).norm() > 1e-6)
-    return Fail(error, "gripper opening_axis must be [1, 0, 0] (EE x); the generator's G y is EE x");
+    return Fail(error,
+                "gripper opening_axis must be [1, 0, 0] (EE x); the generator's G y is EE x");
   const Eigen::Vector3d& tcp = g.tool_centre_offset;
   if (std::abs(tcp.x()) > 1e-6 || std::abs(tcp.y()) > 1e-6 || tcp.z() <= 0)
     return Fail(error, "gripper tool_centre_offset must lie on +EE z");
@@ -73,8 +74,7 @@ bool HandGeometry::IsValid(std::string* error) const {
 bool GraspParams::IsValid(std::string* error) const {
   if (!(candidates.slide_min <= candidates.slide_max))
     return Fail(error, "candidates.slide_min must not exceed slide_max");
-  const double slides =
-      (candidates.slide_max - candidates.slide_min) / candidates.slide_step + 1.0;
+  const double slides = (candidates.slide_max - candidates.slide_min) / candidates.slide_step + 1.0;
   if (slides > 256) return Fail(error, "candidates: more than 256 slide steps");
   if (candidates.normal_rotations == 0 && candidates.face_approaches == 0)
     return Fail(error, "candidates: normal_rotations and face_approaches are both 0");

@@ -54,16 +54,15 @@ TEST(DepthCropper, KeepsOnlyTheDepthBandAndExplainsEmptyInput) {
   internal::FrameCloud cloud;
   GraspStats stats;
   std::string why;
-  ASSERT_TRUE(cropper.Extract(scene.frame, scene.box, params.crop, params.ground, &cloud, &stats,
-                              &why))
+  ASSERT_TRUE(
+      cropper.Extract(scene.frame, scene.box, params.crop, params.ground, &cloud, &stats, &why))
       << why;
   for (const Eigen::Vector3f& p : cloud.object_W)
     EXPECT_LT((p - Eigen::Vector3f(0.6f, 0, 0.5f)).norm(), 0.045f);
 
   camera_frame_t empty = scene.frame;
   std::fill(empty.depth.begin(), empty.depth.end(), 0);
-  EXPECT_FALSE(
-      cropper.Extract(empty, scene.box, params.crop, params.ground, &cloud, &stats, &why));
+  EXPECT_FALSE(cropper.Extract(empty, scene.box, params.crop, params.ground, &cloud, &stats, &why));
   EXPECT_EQ(why, "no valid depth in the box");
 
   EXPECT_FALSE(cropper.Extract(scene.frame, Box{500, 300, 600, 400}, params.crop, params.ground,

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "grasp_test_util.hpp"
 #include "synthetic_scene.hpp"
@@ -14,6 +15,30 @@ namespace {
 
 using testing::Shape;
 using testing::SyntheticCamera;
+
+std::string Describe(const GraspResult& r) {
+  std::string text = r.failure_reason + "\n";
+  char line[400];
+  const GraspStats& s = r.stats;
+  std::snprintf(line, sizeof(line),
+                "points %d filtered %d obstacles %d hands %d valid %d (collision %d wide %d few %d "
+                "antipodal %d reach %d) silhouette %.3f\n",
+                s.object_points, s.filtered_points, s.obstacle_points, s.hands_evaluated,
+                s.valid_hands, s.rejected_collision, s.rejected_too_wide, s.rejected_few_points,
+                s.rejected_antipodal, s.rejected_reach, s.min_object_width);
+  text += line;
+  for (const Grasp& g : r.grasps) {
+    std::snprintf(line, sizeof(line),
+                  "  tcp %.3f %.3f %.3f approach %.2f %.2f %.2f closing %.2f %.2f %.2f width "
+                  "%.3f score %.3f antipodal %.2f between %d%s\n",
+                  g.p_W_tcp.x(), g.p_W_tcp.y(), g.p_W_tcp.z(), g.approach_W().x(),
+                  g.approach_W().y(), g.approach_W().z(), g.closing_W().x(), g.closing_W().y(),
+                  g.closing_W().z(), g.width, g.score, g.antipodal_quality, g.points_between,
+                  g.refined ? " refined" : "");
+    text += line;
+  }
+  return text;
+}
 
 class GraspGeneratorTest : public ::testing::Test {
  protected:
@@ -67,6 +92,7 @@ TEST_F(GraspGeneratorTest, CylinderIsClosedAcrossItsAxisNearItsDiameter) {
   const GraspResult r = Run({Shape::Cylinder(X_WS, 0.035, 0.20), Shape::Ground()});
   ASSERT_TRUE(r.success) << r.failure_reason;
   ASSERT_FALSE(r.grasps.empty());
+  SCOPED_TRACE(Describe(r));
   EXPECT_LE(static_cast<int>(r.grasps.size()), params_.output.max_grasps);
   const Grasp& best = r.grasps.front();
   EXPECT_LT(std::abs(best.closing_W().z()), 0.2) << "closing axis along the cylinder's axis";
@@ -88,6 +114,7 @@ TEST_F(GraspGeneratorTest, BoxIsClosedAcrossParallelFaces) {
   const GraspResult r = Run({Shape::Box(X_WS, size), Shape::Ground()});
   ASSERT_TRUE(r.success) << r.failure_reason;
   ASSERT_FALSE(r.grasps.empty());
+  SCOPED_TRACE(Describe(r));
   for (std::size_t k = 0; k < std::min<std::size_t>(3, r.grasps.size()); ++k) {
     const Grasp& g = r.grasps[k];
     // The closing axis is along one face normal (within 12 degrees) and the width is the box's
@@ -109,6 +136,7 @@ TEST_F(GraspGeneratorTest, SphereIsGraspedThroughItsCentre) {
   const GraspResult r = Run({Shape::Sphere(centre, 0.03), Shape::Ground()});
   ASSERT_TRUE(r.success) << r.failure_reason;
   ASSERT_FALSE(r.grasps.empty());
+  SCOPED_TRACE(Describe(r));
   const Grasp& best = r.grasps.front();
   EXPECT_LT((best.p_W_tcp - centre).norm(), 0.015) << best.p_W_tcp.transpose();
   EXPECT_NEAR(best.width, 0.06, 0.012);
@@ -120,6 +148,7 @@ TEST_F(GraspGeneratorTest, ObjectWiderThanTheStrokeIsRefusedWithThatReason) {
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
   X_WS.translation() = Eigen::Vector3d(0.75, 0, 0.075);
   const GraspResult r = Run({Shape::Cylinder(X_WS, 0.06, 0.15), Shape::Ground()});
+  SCOPED_TRACE(Describe(r));
   EXPECT_FALSE(r.success);
   EXPECT_TRUE(r.grasps.empty());
   EXPECT_NE(r.failure_reason.find("object wider than the stroke"), std::string::npos)
@@ -151,8 +180,8 @@ TEST_F(GraspGeneratorTest, CloudWithNansDropsThemAndStillGrasps) {
   const auto scene = testing::Render(camera_, {Shape::Sphere(centre, 0.03)});
   std::vector<Eigen::Vector3f> cloud;
   const auto& k = scene.frame.depth_intrinsics;
-  const Eigen::Quaterniond q(scene.frame.quat_WC[0], scene.frame.quat_WC[1],
-                             scene.frame.quat_WC[2], scene.frame.quat_WC[3]);
+  const Eigen::Quaterniond q(scene.frame.quat_WC[0], scene.frame.quat_WC[1], scene.frame.quat_WC[2],
+                             scene.frame.quat_WC[3]);
   const Eigen::Vector3d p_WC(scene.frame.p_WC[0], scene.frame.p_WC[1], scene.frame.p_WC[2]);
   for (int v = 0; v < k.height; ++v)
     for (int u = 0; u < k.width; ++u) {
@@ -229,8 +258,8 @@ TEST_F(GraspGeneratorTest, EmptyAndBrokenInputFailsClearly) {
 }
 
 TEST_F(GraspGeneratorTest, SameInputSameGrasps) {
-  const auto scene = testing::Render(camera_, {Shape::Sphere({0.75, 0, 0.03}, 0.03),
-                                               Shape::Ground()});
+  const auto scene =
+      testing::Render(camera_, {Shape::Sphere({0.75, 0, 0.03}, 0.03), Shape::Ground()});
   const GraspResult a = generator_->Generate(scene.frame, scene.box, params_);
   const GraspResult b = generator_->Generate(scene.frame, scene.box, params_);
   ASSERT_TRUE(a.success) << a.failure_reason;
@@ -249,8 +278,8 @@ TEST_F(GraspGeneratorTest, AnObstacleNextToTheTargetBlocksTheHandsThatWouldHitIt
   X_WO.translation() = Eigen::Vector3d(0.75, 0.085, 0.10);
   const Eigen::Vector3d obstacle_size(0.06, 0.06, 0.20);
   params_.output.max_grasps = 20;
-  const GraspResult r = Run({Shape::Cylinder(X_WS, 0.035, 0.20),
-                             Shape::Box(X_WO, obstacle_size, 2), Shape::Ground()});
+  const GraspResult r = Run(
+      {Shape::Cylinder(X_WS, 0.035, 0.20), Shape::Box(X_WO, obstacle_size, 2), Shape::Ground()});
   ASSERT_TRUE(r.success) << r.failure_reason;
   EXPECT_GT(r.stats.obstacle_points, 100);
   for (const Grasp& g : r.grasps) {
@@ -262,7 +291,8 @@ TEST_F(GraspGeneratorTest, AnObstacleNextToTheTargetBlocksTheHandsThatWouldHitIt
         for (double y = 0.5 * hand_.stroke; y <= 0.5 * hand_.stroke + hand_.finger_thickness;
              y += 0.004)
           for (double z = -hand_.finger_half_width; z <= hand_.finger_half_width; z += 0.005) {
-            const Eigen::Vector3d p_O = X_WO.inverse() * (g.p_W_tcp + R * Eigen::Vector3d(x, side * y, z));
+            const Eigen::Vector3d p_O =
+                X_WO.inverse() * (g.p_W_tcp + R * Eigen::Vector3d(x, side * y, z));
             // Shrunk by 1 cm: the obstacle is seen from one side only, through noise.
             if ((p_O.cwiseAbs() - (0.5 * obstacle_size - Eigen::Vector3d::Constant(0.01)))
                     .maxCoeff() < 0)

@@ -22,9 +22,9 @@ struct Shape {
   Kind kind = Kind::kSphere;
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  // cylinder along S z
   double radius = 0;
-  double length = 0;                                   // cylinder
+  double length = 0;                                       // cylinder
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  // box
-  int id = 1;                                          // 0 is reserved for "nothing"
+  int id = 1;                                              // 0 is reserved for "nothing"
 
   static Shape Sphere(const Eigen::Vector3d& centre, double r, int id = 1) {
     Shape s;
@@ -139,7 +139,7 @@ struct SyntheticCamera {
 
 struct SyntheticFrame {
   camera_frame_t frame;
-  Box box;              // pixels of the shape with id `target_id`, grown by 2 px
+  Box box;  // pixels of the shape with id `target_id`, grown by 2 px
   int target_pixels = 0;
 };
 

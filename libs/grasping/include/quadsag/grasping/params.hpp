@@ -29,14 +29,14 @@ struct HandGeometry {
 };
 
 struct CropParams {
-  double core_fraction = 0.5;      // robust depth: median over this central part of the box
-  double band_front = 0.10;        // m kept in front of the robust depth
-  double band_back = 0.15;         // m kept behind it
-  int obstacle_margin_px = 30;     // the box grown by this much is searched for obstacles
+  double core_fraction = 0.5;   // robust depth: median over this central part of the box
+  double band_front = 0.10;     // m kept in front of the robust depth
+  double band_back = 0.15;      // m kept behind it
+  int obstacle_margin_px = 30;  // the box grown by this much is searched for obstacles
   // Points in the depth band this close outside the box are neither object nor obstacle: a
   // detector's box may cut the object's silhouette, which must not block the fingers.
   int box_tolerance_px = 4;
-  double obstacle_reach = 0.25;    // m; obstacle points farther than this from the object are ignored
+  double obstacle_reach = 0.25;  // m; obstacle points farther than this from the object are ignored
   int min_object_points = 30;
   template <class A>
   void Serialize(A* a) {
@@ -52,9 +52,9 @@ struct CropParams {
 
 struct GroundParams {
   bool enabled = true;
-  double height = 0.0;          // ground plane z in the world, m
-  double point_margin = 0.01;   // points below height + this are the ground, not the object
-  double hand_margin = 0.005;   // no part of the hand below height + this
+  double height = 0.0;         // ground plane z in the world, m
+  double point_margin = 0.01;  // points below height + this are the ground, not the object
+  double hand_margin = 0.005;  // no part of the hand below height + this
   template <class A>
   void Serialize(A* a) {
     a->Visit("enabled", &enabled);
@@ -65,12 +65,12 @@ struct GroundParams {
 };
 
 struct FilterParams {
-  double voxel_size = 0.004;           // m; 0 disables the voxel grid
-  double obstacle_voxel_size = 0.008;  // m, for the obstacle cloud
+  double voxel_size = 0.004;                   // m; 0 disables the voxel grid
+  double obstacle_voxel_size = 0.008;          // m, for the obstacle cloud
   std::string outlier_method = "statistical";  // none | statistical | radius
   int statistical_neighbours = 12;
   double statistical_std_ratio = 2.0;
-  double radius = 0.012;               // m, radius outlier removal
+  double radius = 0.012;  // m, radius outlier removal
   int radius_min_neighbours = 4;
   template <class A>
   void Serialize(A* a) {
@@ -128,14 +128,24 @@ struct CheckParams {
   double palm_clearance = 0.005;   // m, the palm box is grown by this
   double width_clearance = 0.005;  // m, object width + 2 * this must fit in the stroke
   double friction_coefficient = 0.5;
-  double contact_band = 0.006;     // m, points this close to the extreme along y are contacts
+  double contact_band = 0.006;         // m, points this close to the extreme along y are contacts
   double min_contact_fraction = 0.25;  // of a side's contacts inside the friction cone
-  // A side whose surface faces away from the camera cannot be seen: its quality is assumed.
-  double occluded_side_quality = 0.5;
+  // A side whose surface faces away from the camera cannot be seen: its contact is assumed, and
+  // such a grasp's antipodal quality is this times half the seen side's alignment (a grasp
+  // with both contacts seen scores at least 0.5).
+  double occluded_side_quality = 0.8;
+  // ... when the side's last visible points face the camera at least this much (|n . ray|):
+  // the visible surface ends at an edge. Below it ends at a silhouette: the width is unknown.
+  double min_edge_facing = 0.25;
   // Reach: approach z (unit) at most this (no approach from below); and the horizontal
   // approach against the robot-to-object direction at least this (not towards the robot).
   double max_approach_up = 0.3;
   double min_approach_away = -0.2;
+  // Refuse up front an object whose narrowest visible extent across the view is wider than the
+  // stroke plus a margin (a box seen across its diagonal looks wider than its faces are apart).
+  // false: let the hand search decide (e.g. for a plate seen face-on).
+  bool refuse_wide_silhouette = true;
+  double wide_silhouette_margin = 0.02;
   template <class A>
   void Serialize(A* a) {
     a->Visit("min_points_between", &min_points_between, config::Bounds{1, 100000});
@@ -145,17 +155,20 @@ struct CheckParams {
     a->Visit("contact_band", &contact_band, config::Bounds{1e-4, 0.05});
     a->Visit("min_contact_fraction", &min_contact_fraction, config::Bounds{0.0, 1.0});
     a->Visit("occluded_side_quality", &occluded_side_quality, config::Bounds{0.0, 1.0});
+    a->Visit("min_edge_facing", &min_edge_facing, config::Bounds{0.0, 1.0});
     a->Visit("max_approach_up", &max_approach_up, config::Bounds{-1.0, 1.0});
     a->Visit("min_approach_away", &min_approach_away, config::Bounds{-1.0, 1.0});
+    a->Visit("refuse_wide_silhouette", &refuse_wide_silhouette);
+    a->Visit("wide_silhouette_margin", &wide_silhouette_margin, config::Bounds{0.0, 1.0});
   }
 };
 
 struct OutputParams {
-  int max_grasps = 5;                // used when the request asks for 0
-  double pregrasp_distance = 0.10;   // m back along the approach
-  double nms_distance = 0.01;        // m; a grasp this close to a better one ...
-  double nms_angle_deg = 20;         // ... and this similar in orientation is dropped
-  bool refine = true;                // Ceres refinement of the best candidates
+  int max_grasps = 5;               // used when the request asks for 0
+  double pregrasp_distance = 0.10;  // m back along the approach
+  double nms_distance = 0.01;       // m; a grasp this close to a better one ...
+  double nms_angle_deg = 20;        // ... and this similar in orientation is dropped
+  bool refine = true;               // Ceres refinement of the best candidates
   int refine_count = 5;
   int refine_iterations = 20;
   template <class A>
@@ -201,7 +214,7 @@ struct GraspParams {
 struct GraspGeneratorConfig {
   std::string robot_description = "../robot/robot.yaml";  // relative to the config file
   int frame_ring_size = 8;
-  double max_frame_age_s = 2.0;   // a "latest frame" older than this (robot clock) is refused
+  double max_frame_age_s = 2.0;  // a "latest frame" older than this (robot clock) is refused
   double heartbeat_hz = 2.0;
   GraspParams params;
   template <class A>

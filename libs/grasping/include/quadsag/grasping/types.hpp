@@ -56,10 +56,10 @@ struct GraspTimings {
 struct GraspStats {
   int pixels_in_box = 0;
   int valid_depth_pixels = 0;
-  int object_points = 0;      // after the depth band and ground removal
-  int obstacle_points = 0;    // valid points near the box that are not the object
-  int dropped_non_finite = 0; // input points that were NaN or infinite
-  int filtered_points = 0;    // object points after voxel grid and outlier removal
+  int object_points = 0;       // after the depth band and ground removal
+  int obstacle_points = 0;     // valid points near the box that are not the object
+  int dropped_non_finite = 0;  // input points that were NaN or infinite
+  int filtered_points = 0;     // object points after voxel grid and outlier removal
   int samples = 0;
   int hands_evaluated = 0;
   int rejected_too_wide = 0;
@@ -68,8 +68,8 @@ struct GraspStats {
   int rejected_antipodal = 0;
   int rejected_reach = 0;
   int valid_hands = 0;
-  double robust_depth = 0;       // m, along the optical axis
-  double min_object_width = 0;   // m, narrowest visible extent of the object (0 if unknown)
+  double robust_depth = 0;      // m, along the optical axis
+  double min_object_width = 0;  // m, narrowest visible extent of the object (0 if unknown)
 };
 
 struct GraspResult {
