@@ -126,6 +126,7 @@ struct SimNode::Impl {
   model::RobotDescription robot;
   std::unique_ptr<sim::World> world;
   std::unique_ptr<render::Renderer> renderer;
+  std::unique_ptr<render::Renderer> view_renderer;  // third-person and test views
   render::Images images{1, 1};
   render::Scene scene;
   render::CameraModel camera_model;
@@ -570,6 +571,23 @@ void SimNode::Run(double sim_seconds) {
     s.UpdateHeartbeat();
     rate.Wait();
   }
+}
+
+bool SimNode::RenderView(const render::Camera& camera, render::Images* images,
+                         std::string* error) {
+  Impl& s = *impl_;
+  const auto& visuals = s.world->UpdateVisuals();
+  for (std::size_t i = 0; i < visuals.size(); ++i)
+    s.scene.SetPose(s.scene_index_of_visual[i], visuals[i].X_WS);
+  if (!s.view_renderer || s.view_renderer->options().max_width < camera.model.width ||
+      s.view_renderer->options().max_height < camera.model.height) {
+    render::RendererOptions ro;
+    ro.max_width = std::max(camera.model.width, images->max_width());
+    ro.max_height = std::max(camera.model.height, images->max_height());
+    s.view_renderer = render::Renderer::Create(ro, error);
+    if (!s.view_renderer) return false;
+  }
+  return s.view_renderer->Render(s.scene, camera, images, error);
 }
 
 void SimNode::Stop() { impl_->stop = true; }

@@ -159,6 +159,48 @@ TEST(SimNode, PublishesCameraFramesAtTheirRateWithIntrinsics) {
   EXPECT_GT(valid_depth, f.depth_size / 2 / 8);  // the ground is in view
 }
 
+// The robot's own links are in the rendered scene: the trunk hides what is behind it.
+TEST(SimNode, TheTrunkOccludesObjectsBehindIt) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.participants.clear();
+  auto node = SimNode::Create(*bus, Robot(), o, &error);
+  ASSERT_NE(node, nullptr) << error;
+  scenario::Scenario s;
+  ASSERT_TRUE(scenario::LoadScenario(QUADSAG_SOURCE_DIR "/configs/scenarios/box_ground.yaml", &s,
+                                     &error))
+      << error;
+  ASSERT_EQ(s.objects.size(), 1u);
+  // A box just behind the trunk, below the trunk's top, seen from in front of the robot at
+  // trunk height: hidden. Moved sideways out of the trunk's shadow: seen.
+  // (In the air at trunk height: nothing steps, so it does not fall.)
+  s.objects[0].size.box = Eigen::Vector3d(0.1, 0.1, 0.1);
+  s.objects[0].pose.xyz = Eigen::Vector3d(-0.9, 0.0, 0.6);
+  ASSERT_TRUE(node->LoadScenario(s, &error)) << error;
+  render::Camera camera;
+  camera.model = render::ModelFromHorizontalFov(320, 240, 1.0);
+  camera.X_WC = *render::LookAt(Eigen::Vector3d(3.0, 0, 0.6), Eigen::Vector3d(-0.9, 0, 0.6),
+                                Eigen::Vector3d::UnitZ());
+  render::Images images(320, 240);
+  ASSERT_TRUE(node->RenderView(camera, &images, &error)) << error;
+  auto count = [&](int32_t id) {
+    int n = 0;
+    for (int32_t v : images.instance()) n += v == id;
+    return n;
+  };
+  const int object_id = 1000;  // first scenario object
+  EXPECT_EQ(count(object_id), 0);
+  int robot_pixels = 0;
+  for (int32_t v : images.instance()) robot_pixels += v > 0 && v < 1000;
+  EXPECT_GT(robot_pixels, 1000);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(-0.9, 1.0, 0.6);
+  ASSERT_TRUE(node->mutable_world().SetObjectPose(s.objects[0].name, X_WO, &error)) << error;
+  ASSERT_TRUE(node->RenderView(camera, &images, &error)) << error;
+  EXPECT_GT(count(object_id), 40);  // a 0.1 m box 3.9 m away: about 7 x 7 px
+}
+
 TEST(SimNode, BadConfigurationsAreRejected) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);

@@ -117,6 +117,10 @@ class SimNode {
   // One iteration of the lockstep loop: publish, wait for answers, step. For tests.
   void StepLockstep();
 
+  // Renders the current scene from any camera (a third-person view for videos, or a test's
+  // viewpoint) with the same scene the wrist camera sees. The images must be large enough.
+  bool RenderView(const render::Camera& camera, render::Images* images, std::string* error);
+
   const sim::World& world() const;
   sim::World& mutable_world();
   const SimCounters& counters() const;
