@@ -216,10 +216,10 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
   ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
   const std::vector<std::string> expected = {
       "arm=- base=MAINTAIN_POSE",  // waiting for the detector to confirm the class
-      "arm=HOME_POSTURE base=MAINTAIN_POSE", "arm=WRIST_CIRCLE base=MAINTAIN_POSE side=left",
+      "arm=HOME_POSTURE base=MAINTAIN_POSE", "arm=WRIST_CIRCLE|EE_HEIGHT_ROLL base=MAINTAIN_POSE side=left",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=left",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=right",
-      "arm=WRIST_CIRCLE base=MAINTAIN_POSE side=right",
+      "arm=WRIST_CIRCLE|EE_HEIGHT_ROLL base=MAINTAIN_POSE side=right",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=left",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=right", "arm=HOME_POSTURE base=ROTATE_YAW_PI trot",
       // Approach.
@@ -283,7 +283,7 @@ TEST_F(SagTreeTest, LostObjectDuringApproachRestartsSearchOnLastSeenSide) {
   ASSERT_TRUE(StepUntil(
       [](const SagOutputs& o) { return (o.command.arm_units & Cmd::ARM_WRIST_CIRCLE) != 0; }));
   EXPECT_EQ(log.front(), "arm=HOME_POSTURE base=MAINTAIN_POSE") << "no walking after the loss";
-  EXPECT_EQ(log.back(), "arm=WRIST_CIRCLE base=MAINTAIN_POSE side=right")
+  EXPECT_EQ(log.back(), "arm=WRIST_CIRCLE|EE_HEIGHT_ROLL base=MAINTAIN_POSE side=right")
       << "the new search starts on the side the object was last seen";
   // Found again: the mission continues to the end.
   arm.object_visible = true;

@@ -323,8 +323,10 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   const int32_t kServo = Bit(Cmd::ARM_VISUAL_SERVOING);
   unit("HomePosture",
        {Bit(Cmd::ARM_HOME_POSTURE), 0, Bit(Cmd::ARM_HOME_POSTURE), Completion::kReached}, {});
+  // The end-effector keeps its height and roll while the wrist circles, so the camera looks
+  // ahead again after a look-back.
   unit("WristCircle",
-       {Bit(Cmd::ARM_WRIST_CIRCLE), 0, 0, Completion::kAtSideLimit, base_command_t::GAIT_STAND,
+       {Bit(Cmd::ARM_WRIST_CIRCLE) | Bit(Cmd::ARM_EE_HEIGHT_ROLL), 0, 0, Completion::kAtSideLimit, base_command_t::GAIT_STAND,
         AC::GRIPPER_HOLD, false, true},
        SidePort());
   unit("LookBack",
