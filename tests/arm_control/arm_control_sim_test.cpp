@@ -614,7 +614,7 @@ AlignResult Align(const Vector3d& p_W_bottle, int8_t side, const std::string& ta
 
 TEST(ArmControlSim, AlignsWithAnObjectInsideAndOutsideTheWristLimits) {
   const AlignResult inside = Align(Vector3d(1.5, 0.6, 0.11), +1, "inside");
-  const AlignResult outside = Align(Vector3d(0.0, 1.6, 0.11), +1, "outside");
+  const AlignResult outside = Align(Vector3d(-0.25, 1.6, 0.11), +1, "outside");
   const double limit = 1.75;
   ASSERT_TRUE(inside.found);
   ASSERT_TRUE(outside.found);
@@ -622,6 +622,8 @@ TEST(ArmControlSim, AlignsWithAnObjectInsideAndOutsideTheWristLimits) {
   EXPECT_GT(std::abs(outside.azimuth_A), limit);  // the base must turn for the wrist to reach it
   EXPECT_LT(inside.max_late, 3 * kDeg);
   EXPECT_LT(outside.max_late, 3 * kDeg);
+  EXPECT_LT(inside.truth_late, 3 * kDeg);  // the same from the truth
+  EXPECT_LT(outside.truth_late, 3 * kDeg);
   EXPECT_GT(outside.turned, 30 * kDeg);
 }
 
