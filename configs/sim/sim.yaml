@@ -30,7 +30,7 @@ camera:
   height: 240
 truth_rate_hz: 100
 heartbeat_rate_hz: 2
-lockstep_timeout_s: 0.5
+lockstep_timeout_s: 0.25
 lockstep_start_timeout_s: 30
 lockstep_drop_after: 5
 # Processes the simulator waits for in lockstep (matched by their HEARTBEAT name). A participant

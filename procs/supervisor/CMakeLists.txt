@@ -4,6 +4,7 @@ target_link_libraries(quadsag_supervisor_node PUBLIC quadsag::behavior quadsag::
                       PRIVATE quadsag_warnings)
 set_target_properties(quadsag_supervisor_node PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-quadsag_add_executable(supervisor SOURCES main.cpp DEPS quadsag_supervisor_node quadsag::config)
+quadsag_add_executable(quadsag_supervisor SOURCES main.cpp DEPS quadsag_supervisor_node quadsag::config)
+target_compile_definitions(quadsag_supervisor PRIVATE QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 quadsag_add_test(supervisor_test SOURCES test/supervisor_node_test.cpp
                  DEPS quadsag_supervisor_node)

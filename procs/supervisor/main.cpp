@@ -1,5 +1,5 @@
-// supervisor: ticks the SAG behavior tree at 50 Hz on the robot clock.
-//   supervisor [--config sag.yaml] [--tree configs/trees/sag.xml] [--target CLASS]
+// quadsag_supervisor: ticks the SAG behavior tree at 50 Hz on the robot clock.
+//   quadsag_supervisor [--config sag.yaml] [--tree configs/trees/sag.xml] [--target CLASS]
 //              [--grasp-class CLASS] [--lcm-url URL] [--max-ticks N]
 #include <csignal>
 #include <cstdio>
@@ -17,7 +17,7 @@ void OnSignal(int) {
 
 int Usage(const char* why) {
   std::fprintf(stderr,
-               "supervisor: %s\nusage: supervisor [--config FILE.yaml] [--tree FILE.xml] "
+               "supervisor: %s\nusage: quadsag_supervisor [--config FILE.yaml] [--tree FILE.xml] "
                "[--target CLASS] [--grasp-class CLASS] [--lcm-url URL] [--max-ticks N]\n",
                why);
   return 2;
@@ -26,7 +26,8 @@ int Usage(const char* why) {
 
 int main(int argc, char** argv) {
   using quadsag::behavior::sag::SagOptions;
-  std::string config_file, tree_file = "configs/trees/sag.xml", target, grasp_class, url;
+  std::string config_file, tree_file = QUADSAG_SOURCE_DIR "/configs/trees/sag.xml", target,
+      grasp_class, url;
   long max_ticks = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

@@ -3,7 +3,7 @@
 quadsag_add_library(launcher
   SOURCES src/graph.cpp src/backoff.cpp src/launcher.cpp src/isolation.cpp
   PUBLIC_DEPS quadsag::config
-  PRIVATE_DEPS quadsag::lcmtypes)
+  PRIVATE_DEPS quadsag::lcmtypes quadsag::bus)
 
 quadsag_add_executable(quadsag_launch SOURCES main.cpp DEPS quadsag::launcher)
 quadsag_add_executable(quadsag_heartbeat_node SOURCES heartbeat_node.cpp DEPS quadsag::lcmtypes)
@@ -13,5 +13,5 @@ set_target_properties(quadsag_launch quadsag_heartbeat_node PROPERTIES
 
 quadsag_add_test(launcher_graph_test
   SOURCES test/graph_test.cpp test/backoff_test.cpp
-  DEPS quadsag::launcher
+  DEPS quadsag::launcher quadsag::bus
   LABELS unit)

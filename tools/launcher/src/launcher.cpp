@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "quadsag/bus/bus.hpp"
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/launcher/backoff.hpp"
 
@@ -30,7 +31,8 @@ extern char** environ;
 namespace quadsag::launcher {
 namespace {
 
-constexpr const char* kDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
+// The bus library owns the default URL (loopback only, receive buffer sized for camera frames).
+constexpr const char* kDefaultUrl = bus::kDefaultLcmUrl;
 constexpr std::size_t kMaxLineBytes = 64 * 1024;  // longer lines are split, never buffered
 constexpr double kLoggerStopTimeoutS = 5.0;
 // Messages the last processes sent just before exiting are still in flight to the recorder.

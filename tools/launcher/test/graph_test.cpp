@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "quadsag/bus/bus.hpp"
+
 #include <string>
 
 #include "quadsag/launcher/launcher.hpp"
@@ -181,7 +183,7 @@ TEST(LcmUrlTest, FlagThenEnvironmentThenGraphThenDefault) {
   EXPECT_EQ(ResolveLcmUrl("memq://", "udpm://1.2.3.4:1", "file://x"), "memq://");
   EXPECT_EQ(ResolveLcmUrl("", "udpm://1.2.3.4:1", "file://x"), "udpm://1.2.3.4:1");
   EXPECT_EQ(ResolveLcmUrl("", "", "file://x"), "file://x");
-  EXPECT_EQ(ResolveLcmUrl("", nullptr, ""), "udpm://239.255.76.67:7667?ttl=0");
+  EXPECT_EQ(ResolveLcmUrl("", nullptr, ""), bus::kDefaultLcmUrl);
 }
 
 TEST(LcmUrlTest, TtlZeroIsForced) {

@@ -9,8 +9,11 @@
 
 namespace quadsag::bus {
 
-// Loopback-only by default: ttl=0 keeps multicast on this host.
-inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+// Loopback-only by default: ttl=0 keeps multicast on this host. The 4 MB receive buffer
+// (clamped by the kernel to net.core.rmem_max) holds several camera frames, so a process busy
+// for a few milliseconds does not lose fragments of one.
+inline constexpr const char* kDefaultLcmUrl =
+    "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
 
 // The URL a process should use: `explicit_url` (command line) if non-empty, else the
 // LCM_DEFAULT_URL environment variable, else `config_url`, else kDefaultLcmUrl.

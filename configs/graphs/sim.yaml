@@ -1,0 +1,36 @@
+# The whole SAG graph on one machine with the ODE simulator as the driver. Paths are relative
+# to the repository root (tools/sag runs the launcher from there).
+#   tools/sag launch sim --isolated --record
+# Perception (detector, grasp generator) is assigned to host "jetson" and control to "robot",
+# as configs/graphs/split.yaml does; with no --host, everything runs here.
+name: sim
+shutdown_grace_s: 3
+processes:
+  - name: sim
+    command: [quadsag_simulator, --scenario, bottle_ground, --lockstep]
+    ready: heartbeat
+    ready_timeout_s: 30
+  - name: trunk_controller
+    command: [quadsag_trunk_controller]
+    depends_on: [sim]
+    ready: heartbeat
+    restart: {policy: on-failure, backoff_s: 0.5, max_backoff_s: 8, max_restarts: 3}
+  - name: arm_controller
+    command: [quadsag_arm_controller]
+    depends_on: [sim]
+    ready: heartbeat
+    restart: {policy: on-failure, backoff_s: 0.5, max_backoff_s: 8, max_restarts: 3}
+  - name: detector
+    command: [quadsag_detector]
+    depends_on: [sim]
+    ready: heartbeat
+    restart: {policy: on-failure, backoff_s: 0.5, max_backoff_s: 8, max_restarts: 3}
+  - name: grasp_generator
+    command: [quadsag_grasp_generator]
+    depends_on: [sim]
+    ready: heartbeat
+    restart: {policy: on-failure, backoff_s: 0.5, max_backoff_s: 8, max_restarts: 3}
+  - name: supervisor
+    command: [quadsag_supervisor, --target, bottle]
+    depends_on: [trunk_controller, arm_controller, detector, grasp_generator]
+    ready: heartbeat
