@@ -580,11 +580,16 @@ AlignResult Align(const Vector3d& p_W_bottle, int8_t side, const std::string& ta
   Series truth{"truth yaw error [deg]", cv::Scalar(0, 150, 0), {}};
   Series wrist{"wrist azimuth in A [deg]", cv::Scalar(0, 0, 200), {}};
   r.max_late = r.truth_late = 0;
+  const Isometry3d X_AB = h.world().model().arm().X_BA().inverse();
+  // 12 s of alignment; the last 0.5 s is judged. While trotting the yaw error swings by about
+  // +-1.6 deg at the gait frequency (the EE, 0.7 m ahead of B, sways with the trunk), so the
+  // check takes the largest |yaw error| of that window, not one sample.
   const int n = 12000;
   for (int k = 0; k < n; ++k) {
     const auto& s = h.Tick(sag).status;
     const double truth_error = h.TruthEeObject().yaw_error;
-    const double az = std::atan2(s.p_B_wrist[1], s.p_B_wrist[0] - 0.40);
+    const Vector3d p_A_wrist = X_AB * Vector3d(s.p_B_wrist[0], s.p_B_wrist[1], s.p_B_wrist[2]);
+    const double az = std::atan2(p_A_wrist.y(), p_A_wrist.x());
     if (k % 20 == 0) {
       yaw.points.emplace_back(k * 1e-3, s.yaw_error / kDeg);
       truth.points.emplace_back(k * 1e-3, truth_error / kDeg);
