@@ -140,10 +140,22 @@ TEST(PipelineTest, SyntheticFrameToWorldPosition) {
   ASSERT_TRUE(out.track.seen);
   ASSERT_TRUE(out.target_3d_valid);
   EXPECT_NEAR(out.target_depth, 1.2, 1e-9);
-  const Eigen::Vector3d expected = BackProject(k, 270, 120, 1.2);
+  // The seen surface point, pushed along the ray to the bottle's centre by the configured offset.
+  const Eigen::Vector3d surface = BackProject(k, 270, 120, 1.2);
+  const double offset = testing::ProjectConfig().depth.surface_to_centre.at("bottle");
+  ASSERT_GT(offset, 0.0);
+  const Eigen::Vector3d expected = surface + offset * surface.normalized();
   EXPECT_TRUE(out.p_C_target.isApprox(expected, 5e-3)) << out.p_C_target.transpose();
   EXPECT_TRUE(out.p_W_target.isApprox(expected + in.p_WC, 5e-3));
   EXPECT_NEAR(out.target_center_norm.x(), (270 - k.cx) / k.fx, 1e-3);
+
+  // A class without an offset reports the surface point itself.
+  DetectorConfig no_offset = testing::ProjectConfig();
+  no_offset.depth.surface_to_centre.clear();
+  auto surface_pipeline = DetectionPipeline::Create(no_offset, &error);
+  ASSERT_NE(surface_pipeline, nullptr) << error;
+  ASSERT_TRUE(surface_pipeline->Process(in, &out, &error)) << error;
+  EXPECT_TRUE(out.p_C_target.isApprox(surface, 5e-3)) << out.p_C_target.transpose();
 }
 
 }  // namespace

@@ -101,7 +101,8 @@ TEST_F(DetectorNodeTest, AnswersAFrameWithItsStampAndTheTargetIn3d) {
   EXPECT_NEAR(d.p_C_target[1], (120 - k.cy) / k.fy * 1.2, 0.01);
   EXPECT_NEAR(d.p_W_target[0], 1.0 + d.p_C_target[0], 1e-9);  // identity quat_WC
   EXPECT_NEAR(d.p_W_target[2], 0.5 + d.p_C_target[2], 1e-9);
-  EXPECT_NEAR(d.target_center_norm[0], d.p_C_target[0] / 1.2, 1e-3);
+  // The 3D point lies on the ray through the box centre (moved to the bottle's centre along it).
+  EXPECT_NEAR(d.target_center_norm[0], d.p_C_target[0] / d.p_C_target[2], 1e-3);
   EXPECT_GE(d.processing_time_ms, 0.0);
   EXPECT_EQ(node_->frames_processed(), 1);
 }
