@@ -201,6 +201,58 @@ TEST(SimNode, TheTrunkOccludesObjectsBehindIt) {
   EXPECT_GT(count(object_id), 40);  // a 0.1 m box 3.9 m away: about 7 x 7 px
 }
 
+TEST(SimNode, ObeysSimControlAndCountsBadCommands) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.participants.clear();
+  o.camera.enabled = false;
+  auto node = SimNode::Create(*bus, Robot(), o, &error);
+  ASSERT_NE(node, nullptr) << error;
+  ASSERT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/bottle_ground.yaml",
+                                     std::nullopt, &error));
+  HoldController controller(*bus, node->world().model());
+  bus::Publisher<sim_control_t> control(*bus, bus::channels::kSimControl);
+  auto send = [&](sim_control_t c) {
+    ASSERT_TRUE(control.Publish(c)) << control.last_error();
+    node->StepLockstep();  // handles it
+  };
+  node->Run(0.1);
+  sim_control_t c{};
+  c.quat_W[0] = 1;
+  c.command = sim_control_t::PAUSE;
+  send(c);
+  const int64_t paused_at = node->world().time_us();
+  for (int i = 0; i < 20; ++i) node->StepLockstep();
+  EXPECT_TRUE(node->paused());
+  EXPECT_EQ(node->world().time_us(), paused_at);
+  c.command = sim_control_t::RESUME;
+  send(c);
+  node->Run(0.2);
+  EXPECT_GT(node->world().time_us(), paused_at);
+
+  c.command = sim_control_t::SET_OBJECT_POSE;
+  c.body = "bottle1";
+  c.p_W[0] = 2.0, c.p_W[1] = -0.5, c.p_W[2] = 0.111;
+  send(c);
+  sim_truth_t truth;
+  node->world().GetTruth(&truth);
+  EXPECT_NEAR(truth.objects[0].p_W[0], 2.0, 1e-3);
+  EXPECT_NEAR(truth.objects[0].p_W[1], -0.5, 1e-3);
+
+  c.command = sim_control_t::APPLY_FORCE;
+  c.body = "nosuchbody";
+  c.duration = 1;
+  send(c);
+  EXPECT_EQ(node->counters().control_errors, 1);
+
+  c.command = sim_control_t::RESET;
+  send(c);
+  node->world().GetTruth(&truth);
+  EXPECT_LT(node->world().time_us(), 5000);
+  EXPECT_NEAR(truth.objects[0].p_W[0], 1.6, 1e-3);  // back to the scenario's start
+}
+
 TEST(SimNode, BadConfigurationsAreRejected) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);

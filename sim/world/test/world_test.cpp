@@ -49,7 +49,8 @@ leg_command_t HoldLegs(const World& world, const robot_state_t& state, double kp
 }
 
 arm_command_t HoldArm(const World& world, const robot_state_t& state,
-                      const model::ArmVector& q_des, double kp, double kd) {
+                      const model::ArmVector& q_des, double kp, double kd,
+                      double payload_at_tcp = 0.0) {
   arm_command_t cmd{};
   cmd.utime = state.utime;
   model::ArmVector q;
@@ -60,6 +61,13 @@ arm_command_t HoldArm(const World& world, const robot_state_t& state,
   const Eigen::Matrix3d R_WA = q_WB.toRotationMatrix() * world.model().arm().X_BA().linear();
   model::ArmModel arm = world.model().arm();
   arm.set_gravity_A(R_WA.transpose() * Vector3d(0, 0, -9.81));
+  if (payload_at_tcp > 0) {
+    model::MassProperties payload;
+    payload.mass = payload_at_tcp;
+    payload.com = world.model().arm().FramePose(q, model::ArmFrame::kEndEffector).inverse() *
+                  world.model().arm().FramePose(q, model::ArmFrame::kToolCentre).translation();
+    arm.SetObjectPayload(payload);
+  }
   const model::ArmVector g = arm.GravityTorque(q);
   for (int i = 0; i < 7; ++i) {
     cmd.q_des[i] = q_des[i];
@@ -219,7 +227,8 @@ TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
   std::vector<model::ArmVector> path;
   model::ArmVector q = grasp_ik.q;
   for (int i = 0; i <= 100; ++i) {
-    target.X_AF = X_WA.inverse() * (Eigen::Translation3d(0, 0, 0.2 * i / 100.0) * X_WTcp);
+    // 21 cm commanded: the trunk gives a few millimetres under the extra load.
+    target.X_AF = X_WA.inverse() * (Eigen::Translation3d(0, 0, 0.21 * i / 100.0) * X_WTcp);
     const model::IkResult r = arm.SolveIk(target, q, model::IkOptions{});
     ASSERT_TRUE(r.converged) << i;
     q = r.q;
@@ -234,7 +243,8 @@ TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
     if (k % 4 == 0) world.SetLegCommand(HoldLegs(world, state, 400, 26, true));
     // 0-0.5 s settle open, 0.5-1.2 s close, 1.2-3.2 s lift along the path, then hold.
     const int waypoint = std::clamp((k - 1200) / 20, 0, 100);
-    arm_command_t cmd = HoldArm(world, state, path[waypoint], 200, 15);
+    // Once closed, the gravity model carries the object as a payload at the tool centre.
+    arm_command_t cmd = HoldArm(world, state, path[waypoint], 200, 15, k >= 1200 ? 0.5 : 0.0);
     cmd.gripper_mode = k < 500 ? arm_command_t::GRIPPER_OPEN : arm_command_t::GRIPPER_CLOSE;
     cmd.gripper_opening = 0.085;
     cmd.gripper_force = 60;
@@ -260,8 +270,8 @@ TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
   std::printf("lift: tool centre %.1f mm, object %.1f mm, slip %.1f mm, opening %.1f mm\n",
               1e3 * tcp_rise, 1e3 * obj_rise, 1e3 * std::abs(tcp_rise - obj_rise),
               1e3 * state.gripper_opening);
-  EXPECT_GT(tcp_rise, 0.18);
-  EXPECT_GT(obj_rise, 0.18);
+  EXPECT_GT(tcp_rise, 0.20);
+  EXPECT_GT(obj_rise, 0.20);
   EXPECT_LT(std::abs(tcp_rise - obj_rise), 0.01) << "tcp " << tcp_rise << " object " << obj_rise;
   EXPECT_EQ(truth.objects[0].gripper_contacts, 2);
   EXPECT_TRUE(truth.object_lifted);
