@@ -1,50 +1,24 @@
 // quadsag_arm_controller: ROBOT_STATE, DETECTIONS, SAG_COMMAND -> ARM_COMMAND (every state),
 // BASE_COMMAND, ARM_STATUS, HEARTBEAT (see arm_controller_node.hpp).
-#include <signal.h>
-
 #include <cstdio>
 #include <string>
 
 #include "arm_controller_node.hpp"
+#include "quadsag/bus/process.hpp"
 #include "quadsag/model/description.hpp"
-
-namespace {
-
-constexpr const char* kUsage = R"(usage: quadsag_arm_controller [options]
-  --config FILE    controller config (default configs/controllers/arm_controller.yaml)
-  --robot FILE     robot description (default configs/robot/robot.yaml)
-  --lcm-url URL    LCM URL (default: LCM_DEFAULT_URL, else udpm on loopback with ttl=0)
-)";
-
-volatile sig_atomic_t g_stop = 0;
-void OnSignal(int) {
-  g_stop = 1;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string config_path = "configs/controllers/arm_controller.yaml";
   std::string robot_path = "configs/robot/robot.yaml";
   std::string lcm_url;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= argc || (arg != "--config" && arg != "--robot" && arg != "--lcm-url")) {
-      std::fprintf(stderr, "quadsag_arm_controller: bad argument '%s'\n%s", arg.c_str(), kUsage);
-      return 2;
-    }
-    const std::string value = argv[++i];
-    if (arg == "--config")
-      config_path = value;
-    else if (arg == "--robot")
-      robot_path = value;
-    else
-      lcm_url = value;
-  }
+  quadsag::bus::CommandLine command_line(
+      "quadsag_arm_controller",
+      "ROBOT_STATE + DETECTIONS + SAG_COMMAND -> ARM_COMMAND, BASE_COMMAND, ARM_STATUS at 1 kHz.");
+  command_line.Option("--config", &config_path, "controller config")
+      .Option("--robot", &robot_path, "robot description")
+      .Option("--lcm-url", &lcm_url,
+              "LCM URL (else LCM_DEFAULT_URL, else udpm on loopback, ttl=0)");
+  if (int code = 0; !command_line.Parse(argc, argv, &code)) return code;
 
   std::string error;
   quadsag::model::RobotDescription desc;
@@ -66,12 +40,11 @@ int main(int argc, char** argv) {
   const quadsag::model::ArmModel arm(desc);
   quadsag::arm_controller::ArmControllerNode node(*bus, arm, config, {});
 
-  signal(SIGINT, OnSignal);
-  signal(SIGTERM, OnSignal);
+  quadsag::bus::InstallStopHandlers();
   std::fprintf(stderr, "quadsag_arm_controller: bus %s\n", url.c_str());
-  while (!g_stop) {
+  while (!quadsag::bus::StopRequested()) {
     if (bus->Handle(5) < 0) {
-      if (g_stop) break;
+      if (quadsag::bus::StopRequested()) break;
       std::fprintf(stderr, "quadsag_arm_controller: LCM error, exiting\n");
       return 1;
     }

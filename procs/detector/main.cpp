@@ -1,49 +1,22 @@
 // quadsag_detector: CAMERA -> DETECTIONS (see detector_node.hpp).
-#include <signal.h>
-
 #include <cstdio>
 #include <string>
 
 #include "detector_node.hpp"
+#include "quadsag/bus/process.hpp"
 #include "quadsag/perception/config.hpp"
-
-namespace {
-
-constexpr const char* kUsage = R"(usage: quadsag_detector [options]
-  --config FILE    detector config (default configs/perception/detector.yaml)
-  --target CLASS   class to track at start (default: the config's default_target)
-  --lcm-url URL    LCM URL (default: LCM_DEFAULT_URL, else udpm on loopback with ttl=0)
-)";
-
-volatile sig_atomic_t g_stop = 0;
-void OnSignal(int) {
-  g_stop = 1;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string config_path = "configs/perception/detector.yaml";
   std::string target;
   std::string lcm_url;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= argc || (arg != "--config" && arg != "--target" && arg != "--lcm-url")) {
-      std::fprintf(stderr, "quadsag_detector: bad argument '%s'\n%s", arg.c_str(), kUsage);
-      return 2;
-    }
-    const std::string value = argv[++i];
-    if (arg == "--config")
-      config_path = value;
-    else if (arg == "--target")
-      target = value;
-    else
-      lcm_url = value;
-  }
+  quadsag::bus::CommandLine command_line(
+      "quadsag_detector", "CAMERA -> DETECTIONS, per frame; DETECTOR_TARGET switches the class.");
+  command_line.Option("--config", &config_path, "detector config")
+      .Option("--target", &target, "class to track (default: the config's)")
+      .Option("--lcm-url", &lcm_url,
+              "LCM URL (else LCM_DEFAULT_URL, else udpm on loopback, ttl=0)");
+  if (int code = 0; !command_line.Parse(argc, argv, &code)) return code;
 
   quadsag::perception::DetectorConfig config;
   std::string error;
@@ -72,13 +45,12 @@ int main(int argc, char** argv) {
   options.min_image_side = config.min_image_side;
   quadsag::detector::DetectorNode node(*bus, std::move(pipeline), options);
 
-  signal(SIGINT, OnSignal);
-  signal(SIGTERM, OnSignal);
+  quadsag::bus::InstallStopHandlers();
   std::fprintf(stderr, "quadsag_detector: %s backend, target '%s', bus %s\n",
                config.backend.c_str(), node.target_class().c_str(), url.c_str());
-  while (!g_stop) {
+  while (!quadsag::bus::StopRequested()) {
     // A stop signal interrupts the wait; that is not an LCM error.
-    if (bus->Handle(100) < 0 && !g_stop) {
+    if (bus->Handle(100) < 0 && !quadsag::bus::StopRequested()) {
       std::fprintf(stderr, "quadsag_detector: LCM error, exiting\n");
       return 1;
     }
