@@ -77,7 +77,9 @@ function(quadsag_add_test name)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main quadsag_warnings)
+  # quadsag::testing counts heap allocations (see quadsag/testing/allocation_counter.hpp).
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} quadsag::testing GTest::gtest GTest::gtest_main
+                        quadsag_warnings)
   target_compile_definitions(${name} PRIVATE
     QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QUADSAG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # An empty LABELS value would be dropped and shift TIMEOUT into its place.

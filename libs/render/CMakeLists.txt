@@ -5,7 +5,6 @@ quadsag_add_library(render
 quadsag_add_test(render_test
   SOURCES test/scene_test.cpp test/camera_test.cpp test/renderer_test.cpp
   DEPS quadsag::render)
-# Own binary: it replaces the global operator new to count allocations.
 quadsag_add_test(render_allocation_test SOURCES test/allocation_test.cpp DEPS quadsag::render)
 
 quadsag_add_benchmark(render_benchmark SOURCES benchmark/render_benchmark.cpp DEPS quadsag::render)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "quadsag/testing/allocation_counter.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -10,23 +12,7 @@
 
 #include "quadsag/model/description.hpp"
 
-// Counts every heap allocation of the test process (Step must make none). The replacement
-// operators pair malloc/free on purpose.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+// Allocations are counted by quadsag::testing (linked into this test).
 
 namespace quadsag::arm_control {
 namespace {
@@ -325,7 +311,7 @@ TEST_F(ArmControllerTest, StepDoesNotAllocate) {
       grasp,
   };
   controller_->Step(state_, &d, commands[0], state_.utime);  // warm-up
-  const long before = g_allocations.load();
+  const long before = quadsag::testing::AllocationCount();
   for (int k = 0; k < 600; ++k) {
     state_.utime += 1000;
     d.utime = state_.utime;
@@ -333,7 +319,7 @@ TEST_F(ArmControllerTest, StepDoesNotAllocate) {
     c.utime = state_.utime;
     controller_->Step(state_, &d, c, state_.utime);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(quadsag::testing::AllocationCount() - before, 0);
 }
 
 }  // namespace

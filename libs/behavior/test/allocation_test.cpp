@@ -1,43 +1,15 @@
 // A tick performs no heap allocation: a global operator new counts allocations.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "quadsag/testing/allocation_counter.hpp"
 
 #include "test_nodes.hpp"
 
-// The replacement operators pair malloc/free on purpose.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
+// Allocations are counted by quadsag::testing (linked into this test).
 namespace {
-std::atomic<long> g_allocations{0};
-// Set QUADSAG_TRAP_ALLOCATION=1 to abort at an allocation inside the measured loop (for gdb).
-bool g_trap = false;
 int* volatile g_sink = nullptr;
 }  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (g_trap) __builtin_trap();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace quadsag::behavior::testing {
 namespace {
@@ -45,10 +17,10 @@ namespace {
 class AllocationTest : public BtTest {};
 
 TEST_F(AllocationTest, CounterWorks) {
-  const long before = g_allocations.load();
+  const long before = quadsag::testing::AllocationCount();
   g_sink = new int(3);  // stored through a volatile so the allocation is not elided
   delete g_sink;
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(quadsag::testing::AllocationCount() - before, 1);
 }
 
 TEST_F(AllocationTest, TicksDoNotAllocate) {
@@ -75,8 +47,7 @@ TEST_F(AllocationTest, TicksDoNotAllocate) {
   board["e"].on_start = R;
   board["w"].on_start = S;
   board.halt_order.reserve(64);  // the probe's own log must not count
-  const long before = g_allocations.load();
-  g_trap = std::getenv("QUADSAG_TRAP_ALLOCATION") != nullptr;
+  const long before = quadsag::testing::AllocationCount();
   int64_t t = 0;
   std::size_t transitions = 0;
   for (int i = 0; i < 2000; ++i, t += 20'000) {
@@ -87,8 +58,7 @@ TEST_F(AllocationTest, TicksDoNotAllocate) {
     tree.Tick(t);
     transitions += tree.transitions().size();
   }
-  g_trap = false;
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(quadsag::testing::AllocationCount() - before, 0);
   EXPECT_GT(transitions, 2000u) << "the tree really did something";
   EXPECT_EQ(tree.dropped_transitions(), 0);
   EXPECT_EQ(tree.tick_errors(), 0) << tree.last_tick_error();

@@ -2,6 +2,8 @@
 // reaches each commanded unit after a few ticks, a fake detector and a fake grasp generator.
 #include <gtest/gtest.h>
 
+#include "quadsag/testing/allocation_counter.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
@@ -15,30 +17,7 @@
 #include "quadsag/base_command_t.hpp"
 #include "quadsag/behavior/sag/sag_supervisor.hpp"
 
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+// Allocations are counted by quadsag::testing (linked into this test).
 
 namespace quadsag::behavior::sag {
 namespace {
@@ -160,9 +139,9 @@ class SagTreeTest : public ::testing::Test {
     in.arm_status = &arm.st;
     in.detections = &detections;
     in.grasp_candidates = have_reply ? &grasps : nullptr;
-    const long before = g_allocations.load();
+    const long before = quadsag::testing::AllocationCount();
     const SagOutputs& out = sup->Step(in, t);
-    step_allocations += g_allocations.load() - before;
+    step_allocations += quadsag::testing::AllocationCount() - before;
     arm.Apply(out.command);
     if (out.has_detector_target) detections.target_class = out.detector_target.class_name;
     if (out.has_grasp_request) {

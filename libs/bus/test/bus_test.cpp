@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "quadsag/testing/allocation_counter.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -170,20 +172,7 @@ TEST(BusUrl, BadUrlIsAClearError) {
 }  // namespace
 }  // namespace quadsag::bus
 
-// Counts C++ heap allocations in this test binary (LCM's own C buffers are not ours to count).
-namespace {
-std::atomic<int64_t> g_allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size)) return p;
-  throw std::bad_alloc();
-}
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // our new is malloc, so free is right
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+// Allocations are counted by quadsag::testing (linked into this test).
 
 namespace quadsag::bus {
 namespace {
@@ -200,14 +189,14 @@ TEST(BusAllocation, SteadyStatePublishAndReceiveOfFixedSizeMessagesDoNotAllocate
   const leg_command_t cmd = samples::LegCommand();
   ASSERT_TRUE(pub.Publish(state));  // warm-up
   bus->HandleAvailable();
-  const int64_t before = g_allocations.load();
+  const int64_t before = quadsag::testing::AllocationCount();
   for (int i = 0; i < 100; ++i) {
     state.utime = 1000 * i;
     ASSERT_TRUE(pub.Publish(state));
     ASSERT_TRUE(cmd_pub.Publish(cmd));
     bus->HandleAvailable();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(quadsag::testing::AllocationCount() - before, 0);
   EXPECT_EQ(last, 99000);
 }
 

@@ -1,27 +1,15 @@
 // TrunkController::Step must not allocate: a global operator new counts every allocation.
 #include <gtest/gtest.h>
 
+#include "quadsag/testing/allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
 #include "controller_fixture.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+// Allocations are counted by quadsag::testing (linked into this test).
 
 namespace quadsag::locomotion::testing {
 namespace {
@@ -34,7 +22,7 @@ TEST(TrunkControllerAllocation, StepDoesNotAllocate) {
   c.v_B[0] = 0.3;
   c.w_B[2] = 0.2;
   controller.Step(s, c, 0);  // warm-up
-  const long before = g_allocations.load();
+  const long before = quadsag::testing::AllocationCount();
   for (int k = 1; k < 2000; ++k) {
     s.utime = c.utime = 4000 * k;
     s.p_WB[0] = 0.0012 * k;
@@ -49,7 +37,7 @@ TEST(TrunkControllerAllocation, StepDoesNotAllocate) {
     if (k == 1001) s.leg_q[0] = 0;
     controller.Step(s, c, s.utime);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(quadsag::testing::AllocationCount() - before, 0);
   EXPECT_GT(controller.status().ticks, 1000);
 }
 

@@ -1,9 +1,10 @@
 // A control tick (FK, Jacobians, RNEA, mass matrix, IK, leg kinematics) must not touch the
 // heap. This binary replaces the global operator new to count allocations.
 // GCC cannot see that these replacements pair malloc with free on purpose.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
 #include <gtest/gtest.h>
+
+#include "quadsag/testing/allocation_counter.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -13,61 +14,19 @@
 #include "quadsag/model/robot_model.hpp"
 #include "test_util.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return operator new(size, align);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
+// Allocations are counted by quadsag::testing (linked into this test).
 
 namespace quadsag::model {
 namespace {
 
 TEST(Allocation, CounterSeesHeapUse) {
   // The test must be able to fail: a plain allocation is counted.
-  const long before = g_allocations.load();
-  auto* p = new std::vector<double>(100);
-  delete p;
-  EXPECT_GE(g_allocations.load() - before, 2);
+  const long before = quadsag::testing::AllocationCount();
+  // Through a volatile pointer, so the compiler cannot elide the allocation.
+  static std::vector<double>* volatile sink = nullptr;
+  sink = new std::vector<double>(100);
+  delete sink;
+  EXPECT_GE(quadsag::testing::AllocationCount() - before, 2);
 }
 
 TEST(Allocation, ControlTickDoesNotAllocate) {
@@ -84,7 +43,7 @@ TEST(Allocation, ControlTickDoesNotAllocate) {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   double sink = 0;
 
-  const long before = g_allocations.load();
+  const long before = quadsag::testing::AllocationCount();
   for (int tick = 0; tick < 100; ++tick) {
     q(0) += 1e-3;
     arm.ForwardKinematics(q, &kin);
@@ -104,7 +63,7 @@ TEST(Allocation, ControlTickDoesNotAllocate) {
     sink += robot.FootPositionsInWorld(X_WB, q_legs)[0].x();
     sink += robot.CenterOfMass(q_legs, q).x();
   }
-  const long allocations = g_allocations.load() - before;
+  const long allocations = quadsag::testing::AllocationCount() - before;
   EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }

@@ -2,6 +2,8 @@
 // C++ allocation through a replaced global operator new.
 #include <gtest/gtest.h>
 
+#include "quadsag/testing/allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -9,24 +11,7 @@
 #include "quadsag/render/renderer.hpp"
 #include "test_helpers.hpp"
 
-namespace {
-std::atomic<int64_t> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size)) return p;
-  throw std::bad_alloc();
-}
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // our new is malloc, so free is right
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
+// Allocations are counted by quadsag::testing (linked into this test).
 
 namespace quadsag::render {
 namespace {
@@ -66,7 +51,7 @@ TEST(RenderAllocation, SteadyStateRenderingDoesNotAllocate) {
   ASSERT_TRUE(renderer->Render(scene, wrist, &images, &error)) << error;  // warm-up
   ASSERT_TRUE(renderer->Render(scene, video, &images, &error)) << error;
 
-  const int64_t before = g_allocations.load();
+  const int64_t before = quadsag::testing::AllocationCount();
   for (int frame = 0; frame < 10; ++frame) {
     const Eigen::Isometry3d X_WP =
         Pose({1.0, 0.02 * frame, 0.1}, Eigen::AngleAxisd(0.1 * frame, Eigen::Vector3d::UnitZ()));
@@ -76,7 +61,7 @@ TEST(RenderAllocation, SteadyStateRenderingDoesNotAllocate) {
     // Alternating cameras also re-expands the per-pixel rays.
     ASSERT_TRUE(renderer->Render(scene, frame % 2 == 0 ? wrist : video, &images, &error));
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(quadsag::testing::AllocationCount() - before, 0);
   EXPECT_GT(images.pixel_count(), 0u);
 }
 
