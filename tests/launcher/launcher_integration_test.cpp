@@ -70,6 +70,11 @@ bool WaitUntil(const std::function<bool()>& done, double timeout_s) {
 class LauncherTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    // Every launch here is --isolated=strict. Where no network namespace can be made at all (an
+    // unprivileged container build), say so instead of touching the host's network.
+    if (std::system("unshare --net true 2>/dev/null") != 0 &&
+        std::system("unshare --net --map-root-user true 2>/dev/null") != 0)
+      GTEST_SKIP() << "no network namespace can be created here (unshare --net refused)";
     char tmpl[] = "/tmp/quadsag-launcher-test-XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     dir_ = tmpl;
