@@ -355,6 +355,24 @@ processes:
   // The recorder stopped after everyone else, gently: the final heartbeats made it in.
   EXPECT_EQ(stopping, (std::set<std::string>{"a", "b"}));
   std::printf("measured: %d + %d heartbeats recorded\n", heartbeats["a"], heartbeats["b"]);
+
+  // The recorded log exports to CSV: a header and one row per HEARTBEAT, in log order.
+  const std::string csv = dir_ + "/heartbeat.csv";
+  const std::string cmd = std::string(QUADSAG_LOG) + " export " + run_dir_ +
+                          "/bus.lcmlog --channel HEARTBEAT --csv --out " + csv + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(csv);
+  std::string header, line;
+  ASSERT_TRUE(std::getline(in, header));
+  EXPECT_EQ(header.rfind("log_utime,channel,", 0), 0u) << header;
+  EXPECT_NE(header.find("process"), std::string::npos) << header;
+  int rows = 0, rows_a = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    rows_a += line.find(",a,") != std::string::npos;
+  }
+  EXPECT_EQ(rows, heartbeats["a"] + heartbeats["b"]);
+  EXPECT_EQ(rows_a, heartbeats["a"]);
 }
 
 TEST_F(LauncherTest, RequiredProcessFailingForGoodFailsTheLaunch) {
