@@ -9,7 +9,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev
   libeigen3-dev libopencv-dev libpcl-dev libode-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
-  iproute2 util-linux procps ffmpeg
+  iproute2 util-linux procps
 )
 if [[ "${1:-}" == "--with-java" ]]; then
   packages+=(default-jdk-headless liblcm-java)
