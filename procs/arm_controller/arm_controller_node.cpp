@@ -40,13 +40,18 @@ void ArmControllerNode::OnState(const robot_state_t& state) {
   const bus::ComputeTimer timer;
   latest_utime_ = state.utime;
   last_state_wall_us_ = bus::WallClockRate::NowMonotonicUs();
-  const detections_t* det = detections_.has_message() ? &detections_.latest() : nullptr;
+  // Inputs computed by other processes from this same state are a race: use those from before.
+  const detections_t* det = detections_.LatestBefore(state.utime);
+  const sag_command_t* sag = sag_.LatestBefore(state.utime);
+  static const sag_command_t kNoCommand{};
   const arm_control::ArmControllerOutput& out =
-      controller_.Step(state, det, sag_.latest(), state.utime);
+      controller_.Step(state, det, sag != nullptr ? *sag : kNoCommand, state.utime);
   ++states_;
-  if (!arm_pub_.Publish(out.arm)) ++publish_failures_;
+  // ARM_COMMAND last: the simulator steps once it has it, and the base command and status must
+  // be on the bus before the next state.
   if (base_schedule_.Due(state.utime) && !base_pub_.Publish(out.base)) ++publish_failures_;
   if (status_schedule_.Due(state.utime) && !status_pub_.Publish(out.status)) ++publish_failures_;
+  if (!arm_pub_.Publish(out.arm)) ++publish_failures_;
   const auto& c = controller_.counters();
   bad_states_ = c.bad_states;
   torque_clamps_ = c.torque_clamps;

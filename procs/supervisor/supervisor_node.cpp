@@ -38,13 +38,16 @@ void SupervisorNode::OnRobotState(const robot_state_t& state) {
   const bus::ComputeTimer timer;
   behavior::sag::SagInputs in;
   in.robot_state = &state;
-  in.arm_status = arm_status_.has_message() ? &arm_status_.latest() : nullptr;
-  in.detections = detections_.has_message() ? &detections_.latest() : nullptr;
-  in.grasp_candidates = grasp_candidates_.has_message() ? &grasp_candidates_.latest() : nullptr;
+  // Inputs other processes computed from this same state are a race: use those from before.
+  in.arm_status = arm_status_.LatestBefore(state.utime);
+  in.detections = detections_.LatestBefore(state.utime);
+  in.grasp_candidates = grasp_candidates_.LatestBefore(state.utime);
   const behavior::sag::SagOutputs& out = sag_->Step(in, state.utime);
-  sag_command_.Publish(out.command);
+  // SAG_COMMAND last: the simulator steps once it has it; the request and the detector's
+  // target must be on the bus first.
   if (out.has_grasp_request) grasp_request_.Publish(out.grasp_request);
   if (out.has_detector_target) detector_target_.Publish(out.detector_target);
+  sag_command_.Publish(out.command);
   if (!out.transitions.empty() || state.utime - last_bt_status_utime_ >= 1'000'000) {
     PublishBtStatus(out, state.utime);
   }

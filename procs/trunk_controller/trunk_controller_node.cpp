@@ -28,8 +28,10 @@ void TrunkControllerNode::OnState(const robot_state_t& state) {
   // Before the first BASE_COMMAND an invalid gait makes the controller hold a stand.
   base_command_t none{};
   none.gait = -1;
-  const base_command_t& command =
-      command_subscriber_.has_message() ? command_subscriber_.latest() : none;
+  // The arm controller's answer to this same state may or may not have arrived: use the one
+  // from before it, so runs are reproducible.
+  const base_command_t* before = command_subscriber_.LatestBefore(state.utime);
+  const base_command_t& command = before != nullptr ? *before : none;
   leg_command_t cmd = controller_.Step(state, command, state.utime);
   cmd.utime = state.utime;
   if (leg_publisher_.Publish(cmd)) ++commands_sent_;

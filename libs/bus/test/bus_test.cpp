@@ -85,6 +85,24 @@ void PublishUnchecked(Bus& bus, const std::string& channel, const Msg& m) {
   bus.lcm().publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
 }
 
+TEST(BusRoundTrip, LatestBeforeGivesTheNewestMessageStampedEarlier) {
+  auto bus = OpenMemq();
+  Subscriber<base_command_t> sub(*bus, "BASE_COMMAND");
+  Publisher<base_command_t> pub(*bus, "BASE_COMMAND");
+  EXPECT_EQ(sub.LatestBefore(1000), nullptr);
+  ASSERT_TRUE(pub.Publish(samples::BaseCommand(4)));  // utime 4000
+  bus->HandleAvailable();
+  EXPECT_EQ(sub.LatestBefore(4000), nullptr);          // an answer to the same state: not yet
+  ASSERT_NE(sub.LatestBefore(4001), nullptr);
+  EXPECT_EQ(sub.LatestBefore(4001)->utime, 4000);
+  ASSERT_TRUE(pub.Publish(samples::BaseCommand(8)));  // utime 8000
+  bus->HandleAvailable();
+  ASSERT_NE(sub.LatestBefore(8000), nullptr);
+  EXPECT_EQ(sub.LatestBefore(8000)->utime, 4000);
+  EXPECT_EQ(sub.LatestBefore(9000)->utime, 8000);
+  EXPECT_EQ(sub.latest().utime, 8000);
+}
+
 TEST(BusValidation, NanIsRejectedCountedAndNotDelivered) {
   auto bus = OpenMemq();
   int delivered = 0;

@@ -41,6 +41,16 @@ class Subscriber final : public CountedChannel {
   bool has_message() const { return counters_.messages > 0; }
   // The latest valid message (default-constructed before the first).
   const Msg& latest() const { return latest_; }
+  // The newest valid message stamped strictly before `utime` (of the latest two), or nullptr.
+  // A process answering ROBOT_STATE(t) uses this for inputs other processes computed from the
+  // same state: whether their answer to t has arrived is a race, their answer to t - 1 is
+  // settled (the simulator in lockstep waited for it). This makes multi-process runs
+  // reproducible; the cost is one input period of latency.
+  const Msg* LatestBefore(int64_t utime) const {
+    if (counters_.messages >= 1 && latest_.utime < utime) return &latest_;
+    if (counters_.messages >= 2 && previous_.utime < utime) return &previous_;
+    return nullptr;
+  }
   // Receive time (LCM's receive timestamp, wall clock microseconds) of the latest valid message.
   int64_t latest_receive_utime() const { return latest_receive_utime_; }
   // True once per new valid message since the last call.
@@ -70,7 +80,9 @@ class Subscriber final : public CountedChannel {
       ++counters_.rejected;
       return;
     }
-    std::swap(latest_, scratch_);  // no copy; scratch_ keeps its capacity for the next decode
+    // Rotate the three buffers without copying: scratch -> latest -> previous -> scratch.
+    std::swap(previous_, latest_);
+    std::swap(latest_, scratch_);
     latest_receive_utime_ = rbuf->recv_utime;
     ++counters_.messages;
     if (callback_) callback_(latest_);
@@ -83,6 +95,7 @@ class Subscriber final : public CountedChannel {
   lcm::Subscription* subscription_ = nullptr;
   Msg scratch_{};
   Msg latest_{};
+  Msg previous_{};
   int64_t latest_receive_utime_ = 0;
   uint64_t taken_ = 0;
   ChannelCounters counters_;
