@@ -4,29 +4,56 @@
 
 namespace quadsag::behavior {
 
-// --- Sequence family ----------------------------------------------------------------------------
+// --- Sequence and Fallback families -------------------------------------------------------------
 
-NodeStatus Sequence::Tick() {
+NodeStatus ControlNode::TickInOrder(std::size_t* index, NodeStatus decisive, bool keep_place) {
+  const NodeStatus exhausted =
+      decisive == NodeStatus::kFailure ? NodeStatus::kSuccess : NodeStatus::kFailure;
   bool all_skipped = true;
-  while (index_ < children_.size()) {
-    const NodeStatus s = children_[index_]->ExecuteTick();
-    switch (s) {
-      case NodeStatus::kRunning:
-        return s;
-      case NodeStatus::kFailure:
+  while (*index < children_.size()) {
+    const NodeStatus s = children_[*index]->ExecuteTick();
+    if (s == NodeStatus::kRunning) return s;
+    if (s == decisive) {
+      if (keep_place) {
+        // Keep the place: only the decisive child and those after it are reset.
+        for (std::size_t j = *index; j < children_.size(); ++j) HaltChild(j);
+      } else {
         ResetChildren();
-        index_ = 0;
-        return s;
-      case NodeStatus::kSuccess:
-        all_skipped = false;
-        [[fallthrough]];
-      default:
-        ++index_;
+        *index = 0;
+      }
+      return s;
     }
+    if (s == exhausted) all_skipped = false;
+    ++*index;
   }
   ResetChildren();
-  index_ = 0;
-  return all_skipped ? NodeStatus::kSkipped : NodeStatus::kSuccess;
+  *index = 0;
+  return all_skipped ? NodeStatus::kSkipped : exhausted;
+}
+
+NodeStatus ControlNode::TickReactive(NodeStatus decisive) {
+  const NodeStatus exhausted =
+      decisive == NodeStatus::kFailure ? NodeStatus::kSuccess : NodeStatus::kFailure;
+  bool all_skipped = true;
+  for (std::size_t i = 0; i < children_.size(); ++i) {
+    const NodeStatus s = children_[i]->ExecuteTick();
+    if (s == NodeStatus::kRunning) {
+      for (std::size_t j = 0; j < children_.size(); ++j)
+        if (j != i) HaltChild(j);
+      return s;
+    }
+    if (s == decisive) {
+      ResetChildren();
+      return s;
+    }
+    if (s == exhausted) all_skipped = false;
+  }
+  ResetChildren();
+  return all_skipped ? NodeStatus::kSkipped : exhausted;
+}
+
+NodeStatus Sequence::Tick() {
+  return TickInOrder(&index_, NodeStatus::kFailure, false);
 }
 
 void Sequence::Halt() {
@@ -35,26 +62,7 @@ void Sequence::Halt() {
 }
 
 NodeStatus SequenceWithMemory::Tick() {
-  bool all_skipped = true;
-  while (index_ < children_.size()) {
-    const NodeStatus s = children_[index_]->ExecuteTick();
-    switch (s) {
-      case NodeStatus::kRunning:
-        return s;
-      case NodeStatus::kFailure:
-        // Keep the place: only the failed child and those after it are reset.
-        for (std::size_t j = index_; j < children_.size(); ++j) HaltChild(j);
-        return s;
-      case NodeStatus::kSuccess:
-        all_skipped = false;
-        [[fallthrough]];
-      default:
-        ++index_;
-    }
-  }
-  ResetChildren();
-  index_ = 0;
-  return all_skipped ? NodeStatus::kSkipped : NodeStatus::kSuccess;
+  return TickInOrder(&index_, NodeStatus::kFailure, true);
 }
 
 void SequenceWithMemory::Halt() {
@@ -62,51 +70,11 @@ void SequenceWithMemory::Halt() {
 }
 
 NodeStatus ReactiveSequence::Tick() {
-  bool all_skipped = true;
-  for (std::size_t i = 0; i < children_.size(); ++i) {
-    const NodeStatus s = children_[i]->ExecuteTick();
-    switch (s) {
-      case NodeStatus::kRunning:
-        for (std::size_t j = 0; j < children_.size(); ++j)
-          if (j != i) HaltChild(j);
-        return s;
-      case NodeStatus::kFailure:
-        ResetChildren();
-        return s;
-      case NodeStatus::kSuccess:
-        all_skipped = false;
-        break;
-      default:
-        break;
-    }
-  }
-  ResetChildren();
-  return all_skipped ? NodeStatus::kSkipped : NodeStatus::kSuccess;
+  return TickReactive(NodeStatus::kFailure);
 }
 
-// --- Fallback family ----------------------------------------------------------------------------
-
 NodeStatus Fallback::Tick() {
-  bool all_skipped = true;
-  while (index_ < children_.size()) {
-    const NodeStatus s = children_[index_]->ExecuteTick();
-    switch (s) {
-      case NodeStatus::kRunning:
-        return s;
-      case NodeStatus::kSuccess:
-        ResetChildren();
-        index_ = 0;
-        return s;
-      case NodeStatus::kFailure:
-        all_skipped = false;
-        [[fallthrough]];
-      default:
-        ++index_;
-    }
-  }
-  ResetChildren();
-  index_ = 0;
-  return all_skipped ? NodeStatus::kSkipped : NodeStatus::kFailure;
+  return TickInOrder(&index_, NodeStatus::kSuccess, false);
 }
 
 void Fallback::Halt() {
@@ -115,26 +83,7 @@ void Fallback::Halt() {
 }
 
 NodeStatus ReactiveFallback::Tick() {
-  bool all_skipped = true;
-  for (std::size_t i = 0; i < children_.size(); ++i) {
-    const NodeStatus s = children_[i]->ExecuteTick();
-    switch (s) {
-      case NodeStatus::kRunning:
-        for (std::size_t j = 0; j < children_.size(); ++j)
-          if (j != i) HaltChild(j);
-        return s;
-      case NodeStatus::kSuccess:
-        ResetChildren();
-        return s;
-      case NodeStatus::kFailure:
-        all_skipped = false;
-        break;
-      default:
-        break;
-    }
-  }
-  ResetChildren();
-  return all_skipped ? NodeStatus::kSkipped : NodeStatus::kFailure;
+  return TickReactive(NodeStatus::kSuccess);
 }
 
 // --- Parallel -----------------------------------------------------------------------------------

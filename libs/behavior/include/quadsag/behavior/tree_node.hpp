@@ -196,6 +196,14 @@ class ControlNode : public TreeNode {
     for (TreeNode* c : children_) c->HaltNode();
   }
   void HaltChild(std::size_t i) { children_[i]->HaltNode(); }
+  // Sequence and Fallback are mirror images; these run both. `decisive` is the child result
+  // that ends the node with that result (FAILURE for a sequence, SUCCESS for a fallback); the
+  // other result moves on to the next child, and running out of children returns it.
+  // Children ticked one after another from *index, which survives between ticks; with
+  // `keep_place`, a decisive child leaves *index where it is (SequenceWithMemory).
+  NodeStatus TickInOrder(std::size_t* index, NodeStatus decisive, bool keep_place);
+  // All children from the first, every tick; a RUNNING child halts the others.
+  NodeStatus TickReactive(NodeStatus decisive);
   std::vector<TreeNode*> children_;
 };
 
