@@ -1,5 +1,5 @@
 quadsag_add_library(simnode
-  SOURCES src/sim_node.cpp
+  SOURCES src/sim_node.cpp src/world_scene.cpp
   PUBLIC_DEPS quadsag::sim quadsag::bus quadsag::render quadsag::scenario quadsag::config)
 quadsag_add_executable(quadsag_simulator SOURCES main.cpp DEPS quadsag::simnode)
 target_compile_definitions(quadsag_simulator PRIVATE QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -34,17 +34,6 @@ sim::ShapeType ToWorldShape(scenario::Shape s) {
   return sim::ShapeType::kBox;
 }
 
-render::Shape ToRenderShape(const sim::VisualShape& v) {
-  switch (v.shape) {
-    case sim::ShapeType::kSphere: return render::Shape::Sphere(v.size.x());
-    case sim::ShapeType::kBox: return render::Shape::Box(0.5 * v.size);
-    case sim::ShapeType::kCylinder: return render::Shape::Cylinder(v.size.x(), v.size.y());
-    case sim::ShapeType::kCapsule: return render::Shape::Capsule(v.size.x(), v.size.y());
-    case sim::ShapeType::kPlane: return render::Shape::GroundPlane(0.5, {110, 110, 105});
-  }
-  return render::Shape::Sphere(0.01);
-}
-
 }  // namespace
 
 bool SimNodeOptions::IsValid(std::string* error) const {
@@ -128,9 +117,8 @@ struct SimNode::Impl {
   std::unique_ptr<render::Renderer> renderer;
   std::unique_ptr<render::Renderer> view_renderer;  // third-person and test views
   render::Images images{1, 1};
-  render::Scene scene;
+  WorldScene world_scene;  // what every camera of this node sees
   render::CameraModel camera_model;
-  std::vector<int> scene_index_of_visual;
 
   bus::Publisher<robot_state_t> state_pub;
   bus::Publisher<camera_frame_t> camera_pub;
@@ -172,23 +160,7 @@ struct SimNode::Impl {
 
   bool lockstep() const { return options.mode == "lockstep"; }
 
-  void BuildRenderScene() {
-    scene.Clear();
-    scene_index_of_visual.clear();
-    render::Primitive ground;
-    ground.shape = render::Shape::GroundPlane(0.5, {118, 118, 112});
-    ground.color = {132, 132, 126};
-    ground.id = 0;
-    scene.Add(ground);
-    for (const auto& v : world->UpdateVisuals()) {
-      render::Primitive p;
-      p.shape = ToRenderShape(v);
-      p.X_WP = v.X_WS;
-      p.color = {v.color[0], v.color[1], v.color[2]};
-      p.id = v.id;
-      scene_index_of_visual.push_back(scene.Add(p));
-    }
-  }
+  void BuildRenderScene() { world_scene.Build(*world); }
 
   void OnLeg(const leg_command_t& c) {
     world->SetLegCommand(c);
@@ -279,14 +251,12 @@ struct SimNode::Impl {
 
   // Renders the wrist camera into `frame` (stamped with the current state time).
   void RenderFrame() {
-    const auto& visuals = world->UpdateVisuals();
-    for (std::size_t i = 0; i < visuals.size(); ++i)
-      scene.SetPose(scene_index_of_visual[i], visuals[i].X_WS);
+    world_scene.Update(*world);
     render::Camera camera;
     camera.model = camera_model;
     camera.X_WC = world->X_WC();
     std::string error;
-    if (!renderer->Render(scene, camera, &images, &error)) {
+    if (!renderer->Render(world_scene.scene(), camera, &images, &error)) {
       ++counters.render_errors;
       std::fprintf(stderr, "sim: render failed: %s\n", error.c_str());
       return;
@@ -576,9 +546,7 @@ void SimNode::Run(double sim_seconds) {
 bool SimNode::RenderView(const render::Camera& camera, render::Images* images,
                          std::string* error) {
   Impl& s = *impl_;
-  const auto& visuals = s.world->UpdateVisuals();
-  for (std::size_t i = 0; i < visuals.size(); ++i)
-    s.scene.SetPose(s.scene_index_of_visual[i], visuals[i].X_WS);
+  s.world_scene.Update(*s.world);
   if (!s.view_renderer || s.view_renderer->options().max_width < camera.model.width ||
       s.view_renderer->options().max_height < camera.model.height) {
     render::RendererOptions ro;
@@ -587,7 +555,7 @@ bool SimNode::RenderView(const render::Camera& camera, render::Images* images,
     s.view_renderer = render::Renderer::Create(ro, error);
     if (!s.view_renderer) return false;
   }
-  return s.view_renderer->Render(s.scene, camera, images, error);
+  return s.view_renderer->Render(s.world_scene.scene(), camera, images, error);
 }
 
 void SimNode::Stop() { impl_->stop = true; }

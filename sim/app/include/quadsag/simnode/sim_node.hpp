@@ -21,6 +21,7 @@
 #include "quadsag/render/renderer.hpp"
 #include "quadsag/scenario/scenario.hpp"
 #include "quadsag/sim/world.hpp"
+#include "quadsag/simnode/world_scene.hpp"
 
 namespace quadsag::simnode {
 
