@@ -1,0 +1,14 @@
+# Log replay as a regression test: `quadsag_replay replay LOG --node NODE` (tools/sag replay).
+# The library is the replay engine; the nodes are the processes' own node classes.
+add_library(quadsag_replay_engine STATIC src/log_io.cpp src/compare.cpp src/nodes.cpp
+            src/replay.cpp)
+target_include_directories(quadsag_replay_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(quadsag_replay_engine
+  PUBLIC quadsag::lcmreflect quadsag::bus quadsag::config PkgConfig::LCM
+  PRIVATE quadsag_trunk_controller_node quadsag_arm_controller_node quadsag_supervisor_node
+          quadsag_warnings)
+target_compile_definitions(quadsag_replay_engine PRIVATE QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+quadsag_add_executable(quadsag_replay SOURCES src/main.cpp
+  DEPS quadsag_replay_engine quadsag_logtools_common)
+set_target_properties(quadsag_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
