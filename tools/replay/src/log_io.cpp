@@ -29,8 +29,11 @@ bool ForEachLogEvent(
     return false;
   }
   int64_t events = 0;
+  // Bytes of the events read: magic, event number, timestamp, two lengths, channel, data.
+  int64_t consumed = 0;
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     ++events;
+    consumed += 28 + static_cast<int64_t>(e->channel.size()) + e->datalen;
     if (e->datalen < 0) {
       *error = path + ": event " + std::to_string(events) + " has a negative length";
       return false;
@@ -40,14 +43,13 @@ bool ForEachLogEvent(
       return true;
     }
   }
-  // LCM stops silently at garbage or at a cut-off event: compare with the file size.
-  const int64_t consumed = std::ftell(log.getFilePtr());
+  // LCM stops silently at a cut-off event and skips garbage: compare with the file size.
   if (events == 0 && file_size > 0) {
     *error = path + ": not an LCM log (no event could be read from " + std::to_string(file_size) +
              " bytes)";
     return false;
   }
-  if (consumed >= 0 && consumed < file_size) {
+  if (consumed != file_size) {
     *error = path + ": the log is cut off or corrupt after event " + std::to_string(events) + " (" +
              std::to_string(file_size - consumed) + " of " + std::to_string(file_size) +
              " bytes unreadable)";

@@ -36,7 +36,9 @@ compare  compares the node's outputs in RECORDED (a live replay's recording) wit
 channels prints the node's input and output channels as two regular expressions (for
          lcm-logplayer -e and lcm-logger -c in a live replay).
 trim     writes the node's inputs and outputs up to --to into OUT, with only the ROBOT_STATE
-         messages the node answered (how the golden logs in tests/data are made).
+         messages the node answered, and of the repeated first state only the last 10 (how
+         the golden logs in tests/data are made; replaying them shows the trim changed
+         nothing).
 
 NODE is trunk_controller|arm_controller|supervisor. The tolerance file is YAML:
   default: 1.0e-9                   # absolute, every field
@@ -140,6 +142,8 @@ int Report(const ReplayResult& r, const Args& a, const char* what) {
   return 0;
 }
 
+constexpr int64_t kStartCopies = 10;
+
 int Trim(const Args& a, const NodeSpec& node) {
   std::string error;
   OutputsByChannel outputs;
@@ -153,7 +157,11 @@ int Trim(const Args& a, const NodeSpec& node) {
   if (answered.empty()) {
     throw std::runtime_error(a.files[0] + ": no " + node.tick_output + ": nothing to keep");
   }
-  int64_t to_skip = start.skip();  // copies of the first state the node never saw
+  // Copies of the first state: those the node never saw, and all but the last few it answered
+  // (the lockstep simulator repeats its first state until every process is up).
+  const int64_t keep_copies = std::min<int64_t>(kStartCopies, start.answers);
+  int64_t to_skip = start.copies - keep_copies;
+  int64_t answers_to_skip = start.answers - keep_copies;
   const int64_t to = std::isfinite(a.replay.to_s) ? std::llround(a.replay.to_s * 1e6)
                                                   : std::numeric_limits<int64_t>::max();
   std::vector<LogMessage> kept;
@@ -177,6 +185,11 @@ int Trim(const Args& a, const NodeSpec& node) {
               }
             }
             if (!keep(node.inputs, channel) && !keep(node.outputs, channel)) return true;
+            if (channel == node.tick_output && answers_to_skip > 0 &&
+                PeekUtime(data, static_cast<std::size_t>(size), &utime) && utime == start.utime) {
+              --answers_to_skip;
+              return true;
+            }
             // Outputs answering states beyond the window go too.
             if (keep(node.outputs, channel) &&
                 PeekUtime(data, static_cast<std::size_t>(size), &utime) && utime > to) {
