@@ -130,7 +130,7 @@ int Video(int argc, char** argv) {
   VideoReport r;
   std::string error;
   const bool ok = MakeVideo(log, o, &r, &error);
-  for (const auto& n : r.notes) std::printf("video: %s\n", n.c_str());
+  // (the notes were printed as they came, through VideoOptions::progress)
   if (!ok) return Fail(error);
   std::printf(
       "video: wrote %s: %d frames, %dx%d, sim %.2f .. %.2f s at %.1f fps; wall %.2f s "

@@ -69,13 +69,12 @@ cv::Point PlotLayout::ToPixel(const cv::Point2d& p) const {
 std::vector<double> NiceTicks(double lo, double hi, int count) {
   std::vector<double> ticks;
   if (!std::isfinite(lo) || !std::isfinite(hi) || hi <= lo || count < 1) return ticks;
+  // The round step nearest (in ratio) to the raw one: about `count` ticks, never far off.
   const double raw = (hi - lo) / count;
   const double power = std::pow(10.0, std::floor(std::log10(raw)));
   double step = power;
-  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
-    step = m * power;
-    if (step >= raw) break;
-  }
+  for (const double m : {1.0, 2.0, 5.0, 10.0})
+    if (std::abs(std::log(m * power / raw)) < std::abs(std::log(step / raw))) step = m * power;
   for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step)
     ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
   return ticks;
@@ -112,7 +111,8 @@ cv::Mat RenderPlot(const PlotSpec& spec, PlotLayout* layout_out) {
   // Margins: room for the widest y tick label.
   int label_width = 40;
   for (const auto& t : spec.y_ticks) label_width = std::max(label_width, TextSize(t.label).width);
-  const int L = label_width + 22, R = 20, T = 36, B = 52;
+  const int y_label_room = spec.y_label.empty() ? 0 : 22;  // the y label runs up the left side
+  const int L = label_width + 22 + y_label_room, R = 20, T = 36, B = 52;
   PlotLayout layout;
   layout.area = cv::Rect(L, T, std::max(10, W - L - R), std::max(10, H - T - B));
   if (spec.equal_axes) {
@@ -194,7 +194,9 @@ cv::Mat RenderPlot(const PlotSpec& spec, PlotLayout* layout_out) {
     if (!area.contains(p)) continue;
     cv::circle(img, p, 5, m.color, cv::FILLED, cv::LINE_AA);
     cv::circle(img, p, 5, kBlack, 1, cv::LINE_AA);
-    if (!m.label.empty()) Text(&img, m.label, {p.x + 8, p.y - 6}, kBlack, 0.4);
+    if (m.label.empty()) continue;
+    const int tw = TextSize(m.label, 0.4).width;  // left of the point near the right edge
+    Text(&img, m.label, {p.x + 8 + tw < W ? p.x + 8 : p.x - 8 - tw, p.y - 6}, kBlack, 0.4);
   }
 
   // Frame, titles, legend.
@@ -202,7 +204,15 @@ cv::Mat RenderPlot(const PlotSpec& spec, PlotLayout* layout_out) {
   Text(&img, spec.title, {L, 24}, kBlack, 0.6);
   Text(&img, spec.x_label, {area.x + area.width / 2 - TextSize(spec.x_label).width / 2, H - 10},
        kBlack);
-  Text(&img, spec.y_label, {6, T - 10}, kBlack);
+  if (!spec.y_label.empty()) {
+    const cv::Size ts = TextSize(spec.y_label);
+    cv::Mat label(ts.height + 8, ts.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    Text(&label, spec.y_label, {2, ts.height + 2}, kBlack);
+    cv::rotate(label, label, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int top = std::max(0, area.y + area.height / 2 - label.rows / 2);
+    if (top + label.rows <= H && label.cols + 2 <= W)
+      label.copyTo(img(cv::Rect(2, top, label.cols, label.rows)));
+  }
   std::vector<std::pair<std::string, cv::Scalar>> legend;
   for (const auto& s : spec.series) {
     if (s.name.empty()) continue;
@@ -222,8 +232,32 @@ cv::Mat RenderPlot(const PlotSpec& spec, PlotLayout* layout_out) {
   if (!legend.empty()) {
     int lw = 0;
     for (const auto& [text, color] : legend) lw = std::max(lw, TextSize(text).width);
-    const cv::Rect box(area.x + area.width - lw - 44, area.y + 6, lw + 38,
-                       18 * static_cast<int>(legend.size()) + 8);
+    // In the corner of the plot area that covers the fewest data points.
+    const int bw = lw + 38, bh = 18 * static_cast<int>(legend.size()) + 8;
+    const cv::Rect corners[] = {
+        {area.x + area.width - bw - 6, area.y + 6, bw, bh},
+        {area.x + 6, area.y + 6, bw, bh},
+        {area.x + area.width - bw - 6, area.y + area.height - bh - 6, bw, bh},
+        {area.x + 6, area.y + area.height - bh - 6, bw, bh}};
+    cv::Rect box = corners[0];
+    int fewest = INT32_MAX;
+    for (const cv::Rect& c : corners) {
+      int n = 0;
+      for (const auto& sr : spec.series) {  // segments crossing the box, not just points in it
+        const cv::Point2d* prev = nullptr;
+        for (const auto& p : sr.points) {
+          if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+            prev = nullptr;
+            continue;
+          }
+          cv::Point a = px(p), b = prev ? px(*prev) : a;
+          if (cv::clipLine(c, a, b)) ++n;
+          prev = &p;
+        }
+      }
+      for (const auto& m : spec.markers) n += c.contains(px(m.at)) ? 50 : 0;
+      if (n < fewest) fewest = n, box = c;
+    }
     cv::Mat roi = img(box & area);
     cv::addWeighted(roi, 0.25, cv::Mat(roi.size(), roi.type(), cv::Scalar(255, 255, 255)), 0.75, 0,
                     roi);

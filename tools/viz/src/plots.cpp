@@ -211,6 +211,12 @@ std::vector<Marker> ObjectMarkers(const RunLog& log) {
     m.push_back({{ob.p_W.x(), ob.p_W.y()},
                  is_target ? kRed : kGray,
                  ob.name + (is_target ? " (target)" : "")});
+    // Where it ended, when it moved (pushed, carried, dropped).
+    for (const auto& last : log.truth.back().objects)
+      if (last.name == ob.name && (last.p_W - ob.p_W).head<2>().norm() > 0.05)
+        m.push_back({{last.p_W.x(), last.p_W.y()},
+                     Lighter(is_target ? kRed : kGray),
+                     ob.name + " at the end"});
   }
   return m;
 }

@@ -133,9 +133,6 @@ void DrawWristOverlay(const WristOverlay& o, cv::Mat* img) {
     if (d->target_seen && ValidBox(d->target_box)) {
       const cv::Rect r = ScaledBox(d->target_box, o.scale);
       cv::rectangle(*img, r, kTargetBoxColor, 2);
-      char label[96];
-      std::snprintf(label, sizeof label, "%s %.2f", d->target_label.c_str(), d->target_confidence);
-      OutlinedText(img, label, {r.x, std::max(12, r.y - 5)}, 0.45, kTargetBoxColor);
       const cv::Point c = (r.tl() + r.br()) / 2;
       cv::drawMarker(*img, c, kTargetBoxColor, cv::MARKER_CROSS, 10, 1);
     }
@@ -146,11 +143,17 @@ void DrawWristOverlay(const WristOverlay& o, cv::Mat* img) {
   std::snprintf(line, sizeof line, "t %.2f s", o.t_s);
   OutlinedText(img, line, {6, 18}, 0.5);
   if (!o.phase.empty()) OutlinedText(img, o.phase, {6, 38}, 0.55, PhaseColor(o.phase));
+  // The detection's class and confidence go on the bottom line, not at the box: a box at the
+  // top edge would put them over the time and phase.
   std::string target;
+  char seen[160];
+  if (d && d->target_seen)
+    std::snprintf(seen, sizeof seen, "target: %s (%s %.2f)", d->target_class.c_str(),
+                  d->target_label.c_str(), d->target_confidence);
   if (!d)
     target = "no detection";
   else if (d->target_seen)
-    target = "target: " + d->target_class;
+    target = seen;
   else if (d->has_target)
     target = "target: " + d->target_class + " (lost)";
   else
@@ -162,6 +165,10 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
                std::string* error) {
   *report = VideoReport{};
   const auto wall0 = std::chrono::steady_clock::now();
+  auto note = [&](const std::string& text) {  // kept for the caller, and shown as it happens
+    report->notes.push_back(text);
+    if (opt.progress) std::fprintf(opt.progress, "video: %s\n", text.c_str());
+  };
   if (log.camera.empty()) {
     *error = "no CAMERA frames in '" + log.path +
              "': a video needs the wrist camera (the plots do not; try 'plot')";
@@ -191,12 +198,12 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
   // Third-person view.
   std::unique_ptr<ThirdPersonView> view;
   if (log.robot.empty()) {
-    report->notes.push_back("WARNING: no ROBOT_STATE in the log: no third-person view");
+    note("WARNING: no ROBOT_STATE in the log: no third-person view");
   } else {
-    std::string note;
+    std::string chosen;
     const std::string scenario_file =
-        ResolveScenario(opt.scenario, log.path, log.scenario_name, opt.scenarios_dir, &note);
-    report->notes.push_back(note);
+        ResolveScenario(opt.scenario, log.path, log.scenario_name, opt.scenarios_dir, &chosen);
+    note(chosen);
     std::optional<scenario::Scenario> scenario;
     if (!scenario_file.empty()) {
       scenario.emplace();
@@ -208,8 +215,7 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
       report->scenario = scenario_file;
     }
     if (log.truth.empty())
-      report->notes.push_back(
-          "WARNING: no SIM_TRUTH in the log: objects stay where the scenario puts them");
+      note("WARNING: no SIM_TRUTH in the log: objects stay where the scenario puts them");
     model::RobotDescription robot;
     std::string why;
     if (!model::LoadRobotDescription(opt.robot, &robot, &why)) {
@@ -221,8 +227,20 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
       *error = why;
       return false;
     }
-    const int r0 = NearestIndex(log.robot, static_cast<int64_t>(std::llround(t0 * 1e6)));
-    view->set_reference_yaw(YawOf(log.robot[static_cast<size_t>(r0)].quat_WB));
+    // The chase camera's reference: towards the target at the start, else the base's heading.
+    const int64_t u0 = static_cast<int64_t>(std::llround(t0 * 1e6));
+    const RobotSample& r0 = log.robot[static_cast<size_t>(NearestIndex(log.robot, u0))];
+    double yaw = YawOf(r0.quat_WB);
+    const int ti = NearestIndex(log.truth, u0);
+    if (ti >= 0) {
+      const TruthSample& truth = log.truth[static_cast<size_t>(ti)];
+      const int target = truth.TargetIndex();
+      if (target >= 0) {
+        const Eigen::Vector3d d = truth.objects[static_cast<size_t>(target)].p_W - r0.p_WB;
+        if (d.head<2>().norm() > 0.1) yaw = std::atan2(d.y(), d.x());
+      }
+    }
+    view->set_reference_yaw(yaw);
   }
 
   CameraFrameReader reader;
@@ -242,12 +260,16 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
   std::error_code ec;
   const fs::path out_dir = fs::path(opt.out).parent_path();
   if (!out_dir.empty()) fs::create_directories(out_dir, ec);
+  // FFmpeg's MJPEG encoder (libavcodec comes with OpenCV's videoio on Debian) first: OpenCV's
+  // own encoder in 4.6 writes some frames that decoders report as corrupt (opencv#24171). It
+  // stays as the fallback, since it needs no codec library at all.
   cv::VideoWriter writer;
+  const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
   try {
-    // OpenCV's own encoder at its default quality (95): it needs no codec library, and in
-    // OpenCV 4.6 other quality settings (e.g. 90) can write JPEGs that decoders flag as corrupt.
-    writer.open(opt.out, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), opt.fps,
-                size, true);
+    if (!writer.open(opt.out, cv::CAP_FFMPEG, fourcc, opt.fps, size, true)) {
+      note("FFmpeg cannot write MJPG here; using OpenCV's own MJPEG encoder");
+      writer.open(opt.out, cv::CAP_OPENCV_MJPEG, fourcc, opt.fps, size, true);
+    }
   } catch (const cv::Exception& e) {
     *error = "cannot write '" + opt.out + "': " + e.what();
     return false;
@@ -273,7 +295,7 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
       cv::Mat bgr;
       if (reader.Read(e, &frame, &why)) bgr = CameraFrameToBgr(frame, &why);
       if (bgr.empty()) {
-        if (bad_frames++ == 0) report->notes.push_back("WARNING: " + why);
+        if (bad_frames++ == 0) note("WARNING: " + why);
         wrist = MessagePanel(wrist_w, out_h, "unreadable camera frame");
       } else {
         cv::resize(bgr, wrist, {wrist_w, out_h}, 0, 0,
@@ -318,10 +340,9 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
   }
   writer.release();
   if (view && view->unknown_objects() > 0)
-    report->notes.push_back("WARNING: " + std::to_string(view->unknown_objects()) +
-                            " SIM_TRUTH object(s) are not in the scenario and are not drawn");
-  if (bad_frames > 1)
-    report->notes.push_back(std::to_string(bad_frames) + " camera frames could not be read");
+    note("WARNING: " + std::to_string(view->unknown_objects()) +
+         " SIM_TRUTH object(s) are not in the scenario and are not drawn");
+  if (bad_frames > 1) note(std::to_string(bad_frames) + " camera frames could not be read");
   report->width = size.width;
   report->height = size.height;
   report->start_s = t0;

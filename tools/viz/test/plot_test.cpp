@@ -18,14 +18,15 @@ TEST(PlotTest, NiceTicksAreRoundAndCoverTheRange) {
   EXPECT_DOUBLE_EQ(t[0], 0.0);
   EXPECT_DOUBLE_EQ(t[1], 2.0);
   EXPECT_DOUBLE_EQ(t.back(), 10.0);
-  const auto u = NiceTicks(-0.13, 0.42, 5);  // step 0.11 rounds up to 0.2
-  ASSERT_EQ(u.size(), 3u);
-  EXPECT_DOUBLE_EQ(u[0], 0.0);
-  EXPECT_NEAR(u[2], 0.4, 1e-12);
-  const auto w = NiceTicks(-0.13, 0.42, 10);  // 0.055 -> 0.1
-  ASSERT_EQ(w.size(), 6u);
-  EXPECT_NEAR(w.front(), -0.1, 1e-12);
-  EXPECT_NEAR(w[1] - w[0], 0.1, 1e-12);
+  const auto u = NiceTicks(-0.13, 0.42, 5);  // step 0.11 -> 0.1
+  ASSERT_EQ(u.size(), 6u);
+  EXPECT_NEAR(u.front(), -0.1, 1e-12);
+  EXPECT_NEAR(u[1] - u[0], 0.1, 1e-12);
+  EXPECT_NEAR(u.back(), 0.4, 1e-12);
+  const auto w = NiceTicks(0.06, 0.94, 4);  // 0.22 -> 0.2, not 0.5
+  ASSERT_EQ(w.size(), 4u);
+  EXPECT_NEAR(w.front(), 0.2, 1e-12);
+  EXPECT_NEAR(w.back(), 0.8, 1e-12);
   EXPECT_TRUE(NiceTicks(1.0, 1.0, 5).empty());
   EXPECT_TRUE(NiceTicks(0.0, NAN, 5).empty());
   EXPECT_EQ(FormatTick(0.5, 0.1), "0.5");

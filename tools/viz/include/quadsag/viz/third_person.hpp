@@ -18,15 +18,17 @@
 namespace quadsag::viz {
 
 // A chase camera that follows the trunk's x-y at a fixed oblique offset. The offsets are in a
-// frame turned by a reference yaw (the base's heading at the start of the clip), so the view does
-// not swing round when the robot turns.
+// reference frame turned by a fixed yaw (MakeVideo takes the direction from the trunk to the
+// target at the start of the clip, or the base's heading when there is no target), so the view
+// does not swing round when the robot turns. From behind and to the right of the trunk-target
+// line, the robot shows left of the centre and the target right of it, neither hiding the other.
 struct ChaseCameraOptions {
   int width = 424;
   int height = 240;
   double horizontal_fov = 1.25;                 // rad
   double look_height = 0.35;                    // m, height of the point looked at
-  Eigen::Vector3d look_ahead{0.9, 0.3, 0.0};    // look-at point from the trunk (reference frame)
-  Eigen::Vector3d eye_offset{-2.3, -2.4, 1.5};  // eye from the look-at point (reference frame)
+  Eigen::Vector3d look_ahead{0.9, 0.0, 0.0};    // look-at point from the trunk (reference frame)
+  Eigen::Vector3d eye_offset{-1.5, -2.4, 1.4};  // eye from the look-at point (reference frame)
 };
 
 class ThirdPersonView {

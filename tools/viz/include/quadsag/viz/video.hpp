@@ -23,7 +23,7 @@ struct VideoOptions {
   double fps = 10;            // output frames per second of sim time (also the playback rate)
   std::optional<double> from_s, to_s;  // sim time range; default: the camera frames' range
   ChaseCameraOptions view;             // third-person size and placement
-  std::FILE* progress = nullptr;       // progress lines go here when set
+  std::FILE* progress = nullptr;       // progress lines and notes go here when set
 };
 
 struct VideoReport {
