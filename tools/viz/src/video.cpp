@@ -170,8 +170,13 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
     if (opt.progress) std::fprintf(opt.progress, "video: %s\n", text.c_str());
   };
   if (log.camera.empty()) {
-    *error = "no CAMERA frames in '" + log.path +
-             "': a video needs the wrist camera (the plots do not; try 'plot')";
+    const auto it = log.channels.find("CAMERA");
+    if (it != log.channels.end() && it->second.events > 0)
+      *error = "none of the " + std::to_string(it->second.events) + " CAMERA events in '" +
+               log.path + "' decodes as camera_frame_t (another message version?)";
+    else
+      *error = "no CAMERA frames in '" + log.path +
+               "': a video needs the wrist camera (the plots do not; try 'plot')";
     return false;
   }
   if (!(opt.fps > 0 && opt.fps <= 240)) {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <lcm/lcm-cpp.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -150,6 +151,28 @@ TEST(VideoTest, NoCameraFramesIsAClearError) {
   EXPECT_FALSE(MakeVideo(fx.log, Options(fx.dir + "/run.avi"), &report, &error));
   EXPECT_NE(error.find("no CAMERA frames"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(fx.dir + "/run.avi"));
+}
+
+TEST(VideoTest, UndecodableCameraEventsAreNamedAsSuch) {
+  const std::string dir = FreshTempDir("video_badcamera");
+  const std::string path = dir + "/bus.lcmlog";
+  {
+    lcm::LogFile file(path, "w");
+    uint8_t junk[64] = {9, 9, 9};
+    lcm::LogEvent e;
+    e.timestamp = 0;
+    e.channel = "CAMERA";
+    e.datalen = sizeof junk;
+    e.data = junk;
+    ASSERT_EQ(file.writeEvent(&e), 0);
+  }
+  RunLog log;
+  std::string error;
+  ASSERT_TRUE(LoadRunLog(path, &log, &error)) << error;
+  VideoReport report;
+  EXPECT_FALSE(MakeVideo(log, Options(dir + "/run.avi"), &report, &error));
+  EXPECT_NE(error.find("none of the 1 CAMERA events"), std::string::npos) << error;
+  fs::remove_all(dir);
 }
 
 TEST(VideoTest, BadScenarioRangeAndOutputAreErrors) {
