@@ -31,7 +31,7 @@ cleanup() {
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
 }
 trap cleanup EXIT
-lcm-logger -q -f -l "$url" -c "$outputs" "$work/outputs.lcmlog" & pids+=($!)
+lcm-logger -q -f --lcm-url="$url" --channel="$outputs" "$work/outputs.lcmlog" & pids+=($!)
 # shellcheck disable=SC2086  # process_args is a word list on purpose
 "$bin/quadsag_$node" --lcm-url "$url" $process_args > "$work/$node.log" 2>&1 & node_pid=$!
 sleep 1.5  # the process subscribes, the logger opens its file

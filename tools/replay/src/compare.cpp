@@ -256,10 +256,15 @@ ComparisonReport Compare(const lcmreflect::TypeRegistry& types, const Tolerances
     std::vector<char> used(want.size(), 0);
     std::unordered_map<int64_t, std::size_t> next;  // per utime, the next candidate
     ChannelComparer comparer(types, tolerances, channel, &c);
+    const bool repeats_ok = options.repeats_allowed.count(channel) > 0;
     for (const OutputMessage& m : got) {
       if (!in_window(m)) continue;
       auto it = by_utime.find(m.utime);
       std::size_t& k = next[m.utime];
+      if (repeats_ok && it != by_utime.end() && k > 0 && k >= it->second.size()) {
+        ++c.repeats;  // e.g. a live process' wall-clock hold after the log ended
+        continue;
+      }
       if (it == by_utime.end() || k >= it->second.size()) {
         ++c.extra;
         if (c.first_extra_utime < 0) c.first_extra_utime = m.utime;
@@ -269,7 +274,6 @@ ComparisonReport Compare(const lcmreflect::TypeRegistry& types, const Tolerances
       used[index] = 1;
       comparer.Pair(want[index], m);
     }
-    const bool repeats_ok = options.repeats_allowed.count(channel) > 0;
     for (const auto& [utime, indices] : by_utime) {
       const std::size_t matched = next.count(utime) > 0 ? next[utime] : 0;
       for (std::size_t k = std::min(matched, indices.size()); k < indices.size(); ++k) {
@@ -301,7 +305,8 @@ std::string FormatReport(const ComparisonReport& report, bool only_diverged) {
                   c.extra > 0 ? Seconds(c.first_extra_utime).c_str() : "");
     out += line;
     if (c.repeats > 0) {
-      out += ", " + std::to_string(c.repeats) + " logged repeats not replayable (wall-clock holds)";
+      out += ", " + std::to_string(c.repeats) +
+             " repeats of an answered utime not compared (wall-clock holds)";
     }
     if (c.undecodable > 0) {
       out += ", " + std::to_string(c.undecodable) + " undecodable (" + c.decode_error + ")";
