@@ -39,8 +39,8 @@ ee_tolerance: 0.06
 
 # ---- grasp
 wrist_above_grasp: 0.25
-min_wrist_radius: 0.25
-min_wrist_height: -0.10
+min_wrist_radius: 0.35
+min_wrist_height: 0.0
 pose_kp_position: 600
 pose_kd_position: 50
 pose_kp_rotation: 25
@@ -60,11 +60,16 @@ forward_kp: 1.0
 max_forward_speed: 0.3
 max_backward_speed: 0.1
 distance_tolerance: 0.02
-workspace_reach: 0.65
-lowest_reach: -0.45
-pitch_per_metre: 1.5
+workspace_reach: 0.50       # m: pre-grasp between min_reach and this from A in the base xy plane
+min_reach: 0.30
+# Grasp stance (BASE_ADJUST_PITCH): from 0.596 m the arm cannot reach below about 0.2 m, so
+# grasps lower than crouch_below (m above the ground) crouch the trunk and pitch it nose-down.
+crouch_below: 0.35
+crouch_height: 0.46
+pitch_per_metre: 2.0
 max_pitch: 0.3
-pitch_tolerance: 0.02
+pitch_tolerance: 0.08       # rad: the trunk settles within about 0.06 of the command with the arm out
+height_tolerance: 0.025
 
 # ---- gripper
 gripper_open_opening: 0.085

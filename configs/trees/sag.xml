@@ -95,11 +95,16 @@
               <AdjustPitch/>
             </Sequence>
           </ReactiveSequence>
-          <ReachGrasp/>
+          <!-- A candidate the arm cannot reach in time is given up for the next one. -->
+          <Timeout name="ReachTimeout" msec="12000">
+            <ReachGrasp/>
+          </Timeout>
           <Timeout name="CloseTimeout" msec="3000">
             <CloseGripper/>
           </Timeout>
-          <Lift/>
+          <Timeout name="LiftTimeout" msec="8000">
+            <Lift/>
+          </Timeout>
           <ObjectInGripper name="VerifyHeld"/>
         </Sequence>
       </RetryUntilSuccessful>

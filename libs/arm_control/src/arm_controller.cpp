@@ -354,23 +354,29 @@ void ArmController::RunBase(const sag_command_t& sag, int32_t base_units) {
       mark(reached, Cmd::BASE_ROTATE_YAW_AS_EE);
     }
   }
-  double pitch = 0;
+  GraspStance stance;  // nominal unless BASE_ADJUST_PITCH runs
   if (sag.has_grasp) {
     const Eigen::Isometry3d X_AW = (X_WB_ * arm_.X_BA()).inverse();
     const Eigen::Vector3d p_A_pre =
         X_AW * Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
                                sag.grasp.p_W_pregrasp[2]);
-    const Eigen::Vector3d p_A_grasp =
-        X_AW * Eigen::Vector3d(sag.grasp.p_W_tcp[0], sag.grasp.p_W_tcp[1], sag.grasp.p_W_tcp[2]);
     if (Has(base_units, Cmd::BASE_MOVE_FORWARD_GRASP)) {
       bool reached = false;
-      add(MoveForwardGrasp(p_A_pre, k.workspace_reach, k.forward_kp, k.max_forward_speed,
-                           k.distance_tolerance, &reached));
+      add(MoveForwardGrasp(p_A_pre, k.min_reach, k.workspace_reach, k.forward_kp,
+                           k.max_forward_speed, k.max_backward_speed, k.distance_tolerance,
+                           &reached));
       mark(reached, Cmd::BASE_MOVE_FORWARD_GRASP);
     }
     if (Has(base_units, Cmd::BASE_ADJUST_PITCH)) {
-      pitch = AdjustPitch(p_A_grasp, k.lowest_reach, k.pitch_per_metre, k.max_pitch);
-      mark(std::abs(PitchOf(X_WB_.linear()) - pitch) <= k.pitch_tolerance, Cmd::BASE_ADJUST_PITCH);
+      // Heights are world z: the driver's world frame has the ground under the robot at z = 0
+      // (DRIVER_CONTRACT.md), so the stance does not depend on the stance it commands.
+      stance = AdjustPitch(sag.grasp.p_W_tcp[2], k.crouch_below, k.crouch_height, k.pitch_per_metre,
+                           k.max_pitch);
+      const bool height_ok =
+          stance.body_height <= 0 ||
+          std::abs(X_WB_.translation().z() - stance.body_height) <= k.height_tolerance;
+      mark(height_ok && std::abs(PitchOf(X_WB_.linear()) - stance.pitch) <= k.pitch_tolerance,
+           Cmd::BASE_ADJUST_PITCH);
     }
   }
   const double v_max = std::max(k.max_forward_speed, k.max_backward_speed);
@@ -381,9 +387,9 @@ void ArmController::RunBase(const sag_command_t& sag, int32_t base_units) {
   b.v_B[2] = 0;
   b.w_B[0] = b.w_B[1] = 0;
   b.gait = sag.gait;
-  b.body_height = 0;  // nominal
+  b.body_height = stance.body_height;
   b.roll = 0;
-  b.pitch = pitch;
+  b.pitch = stance.pitch;
 }
 
 void ArmController::FillGripper(const robot_state_t& state, const sag_command_t& sag) {
@@ -446,9 +452,25 @@ void ArmController::FillStatus(const robot_state_t& state, const sag_command_t& 
   s.at_left_limit = azimuth >= circle_.left_limit - config_.azimuth_tolerance;
   s.at_right_limit = azimuth <= circle_.right_limit + config_.azimuth_tolerance;
   s.gripper_opening = state.gripper_opening;
-  s.object_in_gripper = out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE &&
-                        state.gripper_opening > config_.object_min_opening &&
-                        state.gripper_force > 1.0;
+  // Closing fingers that stopped short of closed hold something; moving ones only push.
+  // "Stopped": within grip_settle_speed * grip_settle_time of where they were when they last
+  // moved, which tolerates the contact's jitter. Once holding, slips smaller than the object
+  // keep it held: only an open command or fingers closed past object_min_opening release it.
+  const bool closing = out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE;
+  const bool gripping = closing && state.gripper_opening > config_.object_min_opening;
+  const double band = config_.grip_settle_speed * config_.grip_settle_time;
+  if (!closing || prev_gripper_opening_ < 0 ||
+      std::abs(state.gripper_opening - prev_gripper_opening_) > band) {
+    prev_gripper_opening_ = state.gripper_opening;  // the fingers moved: start over here
+    grip_settled_s_ = 0;
+  } else {
+    grip_settled_s_ += config_.dt;
+  }
+  // The driver reports the grip force only while the fingers stall; it need not every tick.
+  holding_object_ =
+      gripping && (holding_object_ || (state.gripper_force > 1.0 &&
+                                       grip_settled_s_ >= config_.grip_settle_time - 1e-9));
+  s.object_in_gripper = holding_object_;
 }
 
 void ArmController::MakeHoldCommand(int64_t stamp) {

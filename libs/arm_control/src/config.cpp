@@ -11,6 +11,10 @@ bool ArmControlConfig::IsValid(std::string* error) const {
     *error = "min_grip_force must not exceed max_grip_force";
     return false;
   }
+  if (min_reach >= workspace_reach) {
+    *error = "min_reach must be below workspace_reach";
+    return false;
+  }
   if (!home_q.allFinite()) {
     *error = "home_q must be finite";
     return false;

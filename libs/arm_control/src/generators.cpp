@@ -257,19 +257,27 @@ BaseTwist RotateYawAsEe(double yaw_error, double kp, double max_yaw_rate, double
   return t;
 }
 
-BaseTwist MoveForwardGrasp(const Eigen::Vector3d& p_A_pregrasp, double reach, double kp,
-                           double max_speed, double tolerance, bool* reached) {
+BaseTwist MoveForwardGrasp(const Eigen::Vector3d& p_A_pregrasp, double min_reach, double reach,
+                           double kp, double max_speed, double max_backward_speed, double tolerance,
+                           bool* reached) {
   BaseTwist t;
-  const double e = p_A_pregrasp.head<2>().norm() - reach;
-  t.v_B.x() = std::clamp(kp * e, 0.0, max_speed);
-  *reached = e <= tolerance;
+  const double r = p_A_pregrasp.head<2>().norm();
+  double e = 0;  // signed distance outside [min_reach, reach]
+  if (r > reach) e = r - reach;
+  if (r < min_reach) e = r - min_reach;
+  t.v_B.x() = std::clamp(kp * e, -max_backward_speed, max_speed);
+  *reached = e <= tolerance && e >= -tolerance;
   return t;
 }
 
-double AdjustPitch(const Eigen::Vector3d& p_A_grasp, double lowest_reach, double pitch_per_metre,
-                   double max_pitch) {
-  const double missing = lowest_reach - p_A_grasp.z();  // > 0: the grasp is too low
-  return std::clamp(missing * pitch_per_metre, 0.0, max_pitch);
+GraspStance AdjustPitch(double grasp_height, double crouch_below, double crouch_height,
+                        double pitch_per_metre, double max_pitch) {
+  GraspStance s;
+  const double missing = crouch_below - grasp_height;  // > 0: the grasp is low
+  if (missing <= 0) return s;
+  s.body_height = crouch_height;
+  s.pitch = std::clamp(missing * pitch_per_metre, 0.0, max_pitch);
+  return s;
 }
 
 }  // namespace quadsag::arm_control

@@ -237,10 +237,22 @@ TEST_F(ArmControllerTest, GripperModes) {
   c.gripper_force = 1000;
   out = &controller_->Step(state_, nullptr, c, state_.utime);
   EXPECT_DOUBLE_EQ(out->arm.gripper_force, config_.max_grip_force);
-  state_.gripper_opening = 0.07;
+  // Fingers still closing (opening shrinking 1 mm per tick): pushing, not holding yet.
   state_.gripper_force = 40;
-  out = &controller_->Step(state_, nullptr, c, state_.utime);
-  EXPECT_TRUE(out->status.object_in_gripper);
+  for (int i = 0; i < 20; ++i) {
+    state_.gripper_opening = 0.085 - 0.001 * i;
+    state_.utime += 1000;
+    out = &controller_->Step(state_, nullptr, c, state_.utime);
+    EXPECT_FALSE(out->status.object_in_gripper);
+  }
+  // Stopped on the object: holding once still for grip_settle_time.
+  const int settle_ticks = static_cast<int>(std::lround(config_.grip_settle_time / config_.dt));
+  for (int i = 0; i <= settle_ticks; ++i) {
+    state_.gripper_opening = 0.07;
+    state_.utime += 1000;
+    out = &controller_->Step(state_, nullptr, c, state_.utime);
+    EXPECT_EQ(out->status.object_in_gripper, i >= settle_ticks) << i;
+  }
   c.gripper_mode = arm_command_t::GRIPPER_OPEN;
   out = &controller_->Step(state_, nullptr, c, state_.utime);
   EXPECT_EQ(out->arm.gripper_mode, int8_t{arm_command_t::GRIPPER_OPEN});

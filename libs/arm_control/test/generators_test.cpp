@@ -224,15 +224,28 @@ TEST(BaseGenerators, ForwardAndYawFromTheEndEffectorObjectGeometry) {
 
 TEST(BaseGenerators, GraspWorkspaceAndPitch) {
   bool reached = true;
-  EXPECT_DOUBLE_EQ(MoveForwardGrasp(Vector3d(1.0, 0, -0.4), 0.65, 1.0, 0.3, 0.02, &reached).v_B.x(),
-                   0.3);
+  // Too far: forward at the speed limit; inside [min_reach, reach]: still; too close: backward.
+  EXPECT_DOUBLE_EQ(
+      MoveForwardGrasp(Vector3d(1.0, 0, -0.4), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, &reached).v_B.x(),
+      0.3);
   EXPECT_FALSE(reached);
-  EXPECT_DOUBLE_EQ(MoveForwardGrasp(Vector3d(0.5, 0, 0), 0.65, 1.0, 0.3, 0.02, &reached).v_B.x(),
-                   0.0);
+  EXPECT_DOUBLE_EQ(
+      MoveForwardGrasp(Vector3d(0.4, 0.1, 0), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, &reached).v_B.x(),
+      0.0);
   EXPECT_TRUE(reached);
-  EXPECT_NEAR(AdjustPitch(Vector3d(0.5, 0, -0.6), -0.45, 1.5, 0.3), 0.225, 1e-12);
-  EXPECT_DOUBLE_EQ(AdjustPitch(Vector3d(0.5, 0, -0.3), -0.45, 1.5, 0.3), 0.0);
-  EXPECT_DOUBLE_EQ(AdjustPitch(Vector3d(0.5, 0, -2.0), -0.45, 1.5, 0.3), 0.3);
+  EXPECT_NEAR(
+      MoveForwardGrasp(Vector3d(0.2, 0, 0), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, &reached).v_B.x(), -0.1,
+      1e-12);
+  EXPECT_FALSE(reached);
+  // A grasp above crouch_below keeps the nominal stance; lower ones crouch and pitch.
+  GraspStance s = AdjustPitch(0.56, 0.35, 0.46, 2.0, 0.3);
+  EXPECT_DOUBLE_EQ(s.body_height, 0.0);
+  EXPECT_DOUBLE_EQ(s.pitch, 0.0);
+  s = AdjustPitch(0.30, 0.35, 0.46, 2.0, 0.3);
+  EXPECT_DOUBLE_EQ(s.body_height, 0.46);
+  EXPECT_NEAR(s.pitch, 0.1, 1e-12);
+  s = AdjustPitch(0.05, 0.35, 0.46, 2.0, 0.3);
+  EXPECT_DOUBLE_EQ(s.pitch, 0.3);
 }
 
 }  // namespace

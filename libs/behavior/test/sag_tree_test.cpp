@@ -49,6 +49,12 @@ std::string Describe(const sag_command_t& c) {
   if (c.gripper_mode == arm_command_t::GRIPPER_OPEN) s += " open";
   if (c.gripper_mode == arm_command_t::GRIPPER_CLOSE) s += " close";
   if (c.has_grasp) s += " grasp#" + std::to_string(static_cast<int>(c.grasp.p_W_tcp[0]));
+  // The lift: the grasp point raised straight up, the old point as its pre-grasp.
+  if (c.has_grasp && c.grasp.p_W_pregrasp[0] == c.grasp.p_W_tcp[0] &&
+      c.grasp.p_W_pregrasp[1] == c.grasp.p_W_tcp[1] &&
+      c.grasp.p_W_tcp[2] > c.grasp.p_W_pregrasp[2]) {
+    s += " lift";
+  }
   return s;
 }
 
@@ -210,7 +216,8 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
       "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#1",
       "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#1",
       "arm=GRASP_POSE base=ADJUST_PITCH open grasp#1",
-      "arm=GRASP_POSE base=ADJUST_PITCH close grasp#1", "arm=HOME_POSTURE base=MAINTAIN_POSE close",
+      "arm=GRASP_POSE base=ADJUST_PITCH close grasp#1",
+      "arm=GRASP_POSE base=ADJUST_PITCH close grasp#1 lift",
       "arm=- base=MAINTAIN_POSE close",  // done: hold the object
   };
   EXPECT_EQ(log, expected);

@@ -15,7 +15,7 @@ constexpr int32_t Bit(int32_t b) {
   return b;
 }  // ARM_STATUS.reached carries base bits << 16
 
-enum class Completion { kReached, kAtSideLimit, kYawAligned, kObjectGrasped };
+enum class Completion { kReached, kAtSideLimit, kYawAligned, kObjectGrasped, kLifted };
 
 struct UnitSpec {
   int32_t arm_units = 0;
@@ -26,6 +26,7 @@ struct UnitSpec {
   int8_t gripper_mode = arm_command_t::GRIPPER_HOLD;
   bool uses_grasp = false;
   bool has_side = false;
+  bool lift = false;  // the grasp pose raised by SagOptions::lift_height, from the grasp itself
 };
 
 class UnitAction : public StatefulActionNode {
@@ -47,6 +48,7 @@ class UnitAction : public StatefulActionNode {
     if (spec_.uses_grasp && (ctx_->grasp_index < 0 || ctx_->grasp_index >= ctx_->num_grasps)) {
       return NodeStatus::kFailure;  // no grasp selected
     }
+    start_ee_height_ = ctx_->has_arm_status ? ctx_->arm_status.p_W_ee[2] : 0.0;
     Emit();
     return NodeStatus::kRunning;
   }
@@ -74,6 +76,12 @@ class UnitAction : public StatefulActionNode {
     if (spec_.uses_grasp) {
       cmd.has_grasp = true;
       cmd.grasp = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
+      if (spec_.lift) {
+        // A straight Cartesian lift at the grasp speed: the old grasp point is the "pre-grasp"
+        // of the raised one. A joint-space move would swing the object out of the fingers.
+        for (int i = 0; i < 3; ++i) cmd.grasp.p_W_pregrasp[i] = cmd.grasp.p_W_tcp[i];
+        cmd.grasp.p_W_tcp[2] += ctx_->options.lift_height;
+      }
     }
   }
 
@@ -92,6 +100,14 @@ class UnitAction : public StatefulActionNode {
         return (st.target_visible && std::abs(st.yaw_error) <= yaw_tolerance_ && reached)
                    ? NodeStatus::kSuccess
                    : NodeStatus::kRunning;
+      case Completion::kLifted:
+        // Up by most of the lift with the object still held; the last centimetres under the
+        // object's unmodelled weight do not matter.
+        if (!st.object_in_gripper) return NodeStatus::kFailure;  // dropped
+        return (reached ||
+                st.p_W_ee[2] - start_ee_height_ >= kLiftFraction * ctx_->options.lift_height)
+                   ? NodeStatus::kSuccess
+                   : NodeStatus::kRunning;
       case Completion::kObjectGrasped:
         if (st.object_in_gripper) return NodeStatus::kSuccess;
         if (st.gripper_opening <= ctx_->options.empty_gripper_opening) {
@@ -104,7 +120,9 @@ class UnitAction : public StatefulActionNode {
 
   SagContext* ctx_;
   UnitSpec spec_;
+  static constexpr double kLiftFraction = 0.75;
   int64_t start_sequence_ = 0;
+  double start_ee_height_ = 0;
   Side side_ = Side::kLeft;
   double yaw_tolerance_ = 0.05;
   double distance_ = 0.60;
@@ -326,8 +344,8 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   // The end-effector keeps its height and roll while the wrist circles, so the camera looks
   // ahead again after a look-back.
   unit("WristCircle",
-       {Bit(Cmd::ARM_WRIST_CIRCLE) | Bit(Cmd::ARM_EE_HEIGHT_ROLL), 0, 0, Completion::kAtSideLimit, base_command_t::GAIT_STAND,
-        AC::GRIPPER_HOLD, false, true},
+       {Bit(Cmd::ARM_WRIST_CIRCLE) | Bit(Cmd::ARM_EE_HEIGHT_ROLL), 0, 0, Completion::kAtSideLimit,
+        base_command_t::GAIT_STAND, AC::GRIPPER_HOLD, false, true},
        SidePort());
   unit("LookBack",
        {Bit(Cmd::ARM_EE_LOOK_BACK), 0, Bit(Cmd::ARM_EE_LOOK_BACK), Completion::kReached,
@@ -369,8 +387,8 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
         base_command_t::GAIT_STAND, AC::GRIPPER_CLOSE, true},
        {});
   unit("Lift",
-       {Bit(Cmd::ARM_HOME_POSTURE), 0, Bit(Cmd::ARM_HOME_POSTURE), Completion::kReached,
-        base_command_t::GAIT_STAND, AC::GRIPPER_CLOSE, false},
+       {Bit(Cmd::ARM_GRASP_POSE), Bit(Cmd::BASE_ADJUST_PITCH), Bit(Cmd::ARM_GRASP_POSE),
+        Completion::kLifted, base_command_t::GAIT_STAND, AC::GRIPPER_CLOSE, true, false, true},
        {});
   factory->Register<TargetVisible>("TargetVisible", ctx);
   factory->Register<ObjectInGripper>("ObjectInGripper", ctx);

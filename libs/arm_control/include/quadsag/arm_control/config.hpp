@@ -78,8 +78,8 @@ struct ArmControlConfig {
 
   // ---- grasp: wrist height, approach, pose impedance on all joints (tool centre)
   double wrist_above_grasp = 0.25;  // m, wrist height above the grasp for ARM_WRIST_ADJUST_HEIGHT
-  double min_wrist_radius = 0.25;   // m from A's z axis: as close to the trunk as allowed
-  double min_wrist_height = -0.10;  // m in A
+  double min_wrist_radius = 0.35;   // m from A's z axis: beyond the trunk's front edge (0.245)
+  double min_wrist_height = 0.0;    // m in A (the trunk's top face)
   double pose_kp_position = 600, pose_kd_position = 50;  // N/m, N s/m
   double pose_kp_rotation = 25, pose_kd_rotation = 2.0;  // N m/rad, N m s/rad
   double null_kp = 4, null_kd = 1.0;  // posture in the null space (towards home_q)
@@ -96,17 +96,22 @@ struct ArmControlConfig {
   double max_forward_speed = 0.3;    // m/s
   double max_backward_speed = 0.1;   // m/s
   double distance_tolerance = 0.02;  // m
-  double workspace_reach = 0.65;     // m, pre-grasp within this of A in xy is in the workspace
-  double lowest_reach = -0.45;       // m in A: grasps below need the base pitched
-  double pitch_per_metre = 1.5;      // rad/m of missing height
+  double workspace_reach = 0.50;     // m, pre-grasp within this of A in xy is in the workspace
+  double min_reach = 0.30;           // m, ... and not closer (the base backs up)
+  double crouch_below = 0.35;        // m above the ground: lower grasps get the crouched stance
+  double crouch_height = 0.46;       // m, trunk height of the crouched stance
+  double pitch_per_metre = 2.0;      // rad/m of grasp height below crouch_below
   double max_pitch = 0.3;            // rad
-  double pitch_tolerance = 0.02;     // rad
+  double pitch_tolerance = 0.08;     // rad
+  double height_tolerance = 0.025;   // m
 
   // ---- gripper
   double gripper_open_opening = 0.085;  // m
   double default_grip_force = 40;       // N when SAG_COMMAND gives none
   double min_grip_force = 20, max_grip_force = 235;
-  double object_min_opening = 0.005;  // m: closed but wider than this holds something
+  double object_min_opening = 0.005;  // m: closed but wider than this holds something ...
+  double grip_settle_time = 0.1;      // s ... once the fingers stopped for this long
+  double grip_settle_speed = 0.005;   // m/s: fingers moving less than this on average stopped
 
   // ---- limits and stale state
   double torque_margin = 1.0;  // fraction of the effort limits tau_ff may use
@@ -170,7 +175,10 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("max_backward_speed", &max_backward_speed, Bounds{0.0, 2.0});
   a->VisitOptional("distance_tolerance", &distance_tolerance, Bounds{1e-4, 1.0});
   a->VisitOptional("workspace_reach", &workspace_reach, Bounds{0.1, 1.2});
-  a->VisitOptional("lowest_reach", &lowest_reach, Bounds{-1.5, 0.5});
+  a->VisitOptional("min_reach", &min_reach, Bounds{0.0, 1.2});
+  a->VisitOptional("crouch_below", &crouch_below, Bounds{-1.0, 2.0});
+  a->VisitOptional("crouch_height", &crouch_height, Bounds{0.2, 1.5});
+  a->VisitOptional("height_tolerance", &height_tolerance, Bounds{1e-3, 0.5});
   a->VisitOptional("pitch_per_metre", &pitch_per_metre, Bounds{0.0, 10.0});
   a->VisitOptional("max_pitch", &max_pitch, Bounds{0.0, 0.6});
   a->VisitOptional("pitch_tolerance", &pitch_tolerance, Bounds{1e-4, 0.5});
@@ -179,6 +187,8 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("min_grip_force", &min_grip_force, Bounds{0.0, 1000.0});
   a->VisitOptional("max_grip_force", &max_grip_force, Bounds{0.0, 1000.0});
   a->VisitOptional("object_min_opening", &object_min_opening, Bounds{0.0, 0.2});
+  a->VisitOptional("grip_settle_time", &grip_settle_time, Bounds{0.0, 5.0});
+  a->VisitOptional("grip_settle_speed", &grip_settle_speed, Bounds{1e-5, 1.0});
   a->VisitOptional("torque_margin", &torque_margin, Bounds{0.1, 1.0});
   a->VisitOptional("hold_kp", &hold_kp, Bounds{0.0, 1e3});
   a->VisitOptional("hold_kd", &hold_kd, Bounds{0.0, 1e2});

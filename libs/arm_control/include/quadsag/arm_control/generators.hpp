@@ -195,11 +195,21 @@ BaseTwist MoveForwardDistance(double distance, double set_distance, double kp, d
 // BASE_ROTATE_YAW_AS_EE: yaw rate from the EE's yaw error to the object.
 BaseTwist RotateYawAsEe(double yaw_error, double kp, double max_yaw_rate, double tolerance,
                         bool* reached);
-// BASE_MOVE_FORWARD_GRASP: walk until the pre-grasp is within reach of A in the base xy plane.
-BaseTwist MoveForwardGrasp(const Eigen::Vector3d& p_A_pregrasp, double reach, double kp,
-                           double max_speed, double tolerance, bool* reached);
-// BASE_ADJUST_PITCH: nose-down pitch (rad, + = down) that brings a low grasp within reach.
-double AdjustPitch(const Eigen::Vector3d& p_A_grasp, double lowest_reach, double pitch_per_metre,
-                   double max_pitch);
+// BASE_MOVE_FORWARD_GRASP: walk until the pre-grasp is between min_reach and reach of A in the
+// base xy plane (forward when too far, backward when too close: the arm cannot fold onto it).
+BaseTwist MoveForwardGrasp(const Eigen::Vector3d& p_A_pregrasp, double min_reach, double reach,
+                           double kp, double max_speed, double max_backward_speed, double tolerance,
+                           bool* reached);
+
+// BASE_ADJUST_PITCH: the stance that brings a grasp `grasp_height` above the ground within the
+// arm's reach. From the trunk's nominal height the arm cannot reach below about 0.2 m, so a
+// grasp lower than crouch_below gets the crouched height and a nose-down pitch (rad, + = down)
+// growing with the missing height. body_height 0 = the trunk controller's nominal.
+struct GraspStance {
+  double body_height = 0;
+  double pitch = 0;
+};
+GraspStance AdjustPitch(double grasp_height, double crouch_below, double crouch_height,
+                        double pitch_per_metre, double max_pitch);
 
 }  // namespace quadsag::arm_control

@@ -36,7 +36,8 @@ struct SagOptions {
   int max_grasp_attempts = 3;            // candidates tried per grasp phase
   int max_search_rotations = 2;          // base yaws by pi this many times, then not_found
   int max_reacquisitions = 3;            // re-searches after the object was lost
-  double gripper_force = 20.0;           // N
+  double gripper_force = 40.0;           // N
+  double lift_height = 0.20;             // m, the grasped object is raised this much
   double empty_gripper_opening = 0.004;  // m, gripper closed below this holds nothing
 
   template <class A>
@@ -53,6 +54,7 @@ struct SagOptions {
     a->VisitOptional("max_search_rotations", &max_search_rotations, config::Bounds{1, 20});
     a->VisitOptional("max_reacquisitions", &max_reacquisitions, config::Bounds{1, 20});
     a->VisitOptional("gripper_force", &gripper_force, config::Bounds{0.0, 200.0});
+    a->VisitOptional("lift_height", &lift_height, config::Bounds{0.0, 1.0});
     a->VisitOptional("empty_gripper_opening", &empty_gripper_opening, config::Bounds{0.0, 0.085});
   }
   bool IsValid(std::string* error) const;
