@@ -1,8 +1,9 @@
 # The whole SAG graph on one machine with the ODE simulator as the driver. Paths are relative
 # to the repository root (tools/sag runs the launcher from there).
 #   tools/sag launch sim --isolated --record
-# Perception (detector, grasp generator) is assigned to host "jetson" and control to "robot",
-# as configs/graphs/split.yaml does; with no --host, everything runs here.
+# `tools/sag run SCENARIO.yaml` starts this graph with the scenario's file, seed, mode and target
+# in place of the ones below. configs/graphs/split.yaml is the same graph with perception on host
+# "jetson" and control on host "robot".
 name: sim
 shutdown_grace_s: 3
 processes:

@@ -131,6 +131,18 @@ struct CameraYaml {
   }
 };
 
+// Evaluation only (the simulator ignores it): which supervisor tree runs and what result the
+// scenario expects, for experiments that are not the full mission.
+struct MissionYaml {
+  std::string tree;
+  std::string expect;
+  template <class A>
+  void Serialize(A* a) {
+    a->VisitOptional("tree", &tree);
+    a->VisitOptional("expect", &expect);
+  }
+};
+
 struct ScenarioYaml {
   std::string name;
   int64_t seed = 0;
@@ -139,6 +151,7 @@ struct ScenarioYaml {
   TargetYaml target;
   SuccessYaml success;
   CameraYaml camera;
+  MissionYaml mission;
   std::vector<ObjectYaml> objects;
   template <class A>
   void Serialize(A* a) {
@@ -149,6 +162,7 @@ struct ScenarioYaml {
     a->Visit("target", &target);
     a->VisitOptional("success", &success);
     a->VisitOptional("camera", &camera);
+    a->VisitOptional("mission", &mission);
     a->VisitOptional("objects", &objects);
     // "randomize" is taken out of the tree before and read by hand: its values are scalars or
     // vectors depending on the key.
@@ -239,6 +253,7 @@ class Converter {
     out->success.lift_height = y.success.lift_height;
     out->success.hold_time = y.success.hold_time;
     ConvertCamera(y.camera, &out->camera);
+    ConvertMission(y.mission, y.target.expect_absent, &out->mission);
 
     out->objects.clear();
     std::map<std::string, int> names;
@@ -281,6 +296,20 @@ class Converter {
   }
 
  private:
+  void ConvertMission(const MissionYaml& m, bool expect_absent, Mission* out) const {
+    const YAML::Node node = root_["mission"];
+    if (node.IsDefined() && node["tree"].IsDefined() && m.tree.empty())
+      Fail("mission.tree", "must not be empty", node["tree"]);
+    out->tree = m.tree;
+    out->expect = m.expect.empty() ? (expect_absent ? "not_found" : "grasped") : m.expect;
+    const std::vector<std::string> results = {"grasped",         "not_found", "lost",
+                                              "approach_failed", "grasp_failed", "fell",
+                                              "timeout",         "done"};
+    if (std::find(results.begin(), results.end(), out->expect) == results.end())
+      Fail("mission.expect", "unknown result '" + out->expect + "' (known: " + Join(results) + ")",
+           node["expect"]);
+  }
+
   static std::string ObjectPath(std::size_t i) { return "objects[" + std::to_string(i) + "]"; }
 
   void ConvertCamera(const CameraYaml& c, Camera* out) const {

@@ -284,6 +284,25 @@ TEST(Scenarios, ExtensionsAreRead) {
             "t.yaml: camera.fps: 0 is out of range (0, 120] (line 7)");
 }
 
+TEST(Scenarios, MissionDefaultsAndErrors) {
+  Scenario s;
+  ASSERT_TRUE(Loads(Text(Bottle("[1.6, 0.8, 0.11]")), &s));
+  EXPECT_EQ(s.mission.tree, "");
+  EXPECT_EQ(s.mission.expect, "grasped");
+  ASSERT_TRUE(Loads(Text(Bottle("[1.6, 0.8, 0.11]"),
+                         "mission: {tree: configs/trees/experiments/align.xml, expect: done}\n"),
+                    &s));
+  EXPECT_EQ(s.mission.tree, "configs/trees/experiments/align.xml");
+  EXPECT_EQ(s.mission.expect, "done");
+  ASSERT_TRUE(Loads(Text("", "", "{class: bottle, expect_absent: true}"), &s));
+  EXPECT_EQ(s.mission.expect, "not_found");
+  EXPECT_EQ(ErrorOf(Text(Bottle("[1.6, 0.8, 0.11]"), "mission: {expect: won}\n")),
+            "t.yaml: mission.expect: unknown result 'won' (known: grasped, not_found, lost, "
+            "approach_failed, grasp_failed, fell, timeout, done) (line 7)");
+  EXPECT_EQ(ErrorOf(Text(Bottle("[1.6, 0.8, 0.11]"), "mission: {tree: ''}\n")),
+            "t.yaml: mission.tree: must not be empty (line 7)");
+}
+
 TEST(Scenarios, ReservedAndMalformedNamesAreRejected) {
   EXPECT_EQ(ErrorOf(Text("  - {name: robot, shape: sphere, size: {radius: 0.1}, static: true, "
                          "pose: {xyz: [3, 0, 0.1]}}\n" +

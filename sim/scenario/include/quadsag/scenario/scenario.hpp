@@ -20,6 +20,12 @@
 //                                (> 0), s held (>= 0)
 //   camera: {resolution: 424x240, fps: 15}         defaults as shown; WIDTHxHEIGHT, fps in
 //                                (0, 120]; the simulator checks them against the camera's modes
+//   mission: {tree: configs/trees/experiments/x.xml, expect: done}   default none; evaluation
+//                                only (tools/run; the simulator ignores it): the supervisor's
+//                                tree (path from the repository root; default the SAG tree) and
+//                                the result the scenario expects (default grasped, not_found with
+//                                expect_absent): grasped | not_found | lost | approach_failed |
+//                                grasp_failed | fell | timeout | done (the tree succeeded)
 //   objects:                     default none
 //     - name: bottle1            required, unique, no '.', not "robot" (randomize keys use both)
 //       class: bottle            required for dynamic objects, default "" for static ones
@@ -129,6 +135,11 @@ struct Success {
   double hold_time = 3.0;     // s
 };
 
+struct Mission {
+  std::string tree;    // empty: the supervisor's default tree
+  std::string expect;  // a tools/run result name
+};
+
 struct Camera {
   int width = 424;
   int height = 240;
@@ -156,6 +167,7 @@ struct Scenario {
   Target target;
   Success success;
   Camera camera;
+  Mission mission;
   std::vector<Object> objects;
   std::vector<RandomRange> randomize;
   std::optional<uint64_t> drawn_seed;  // the seed of the last ApplyRandomization

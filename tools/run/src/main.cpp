@@ -1,0 +1,764 @@
+// quadsag_run: one scenario through the real process graph, or a batch of them.
+//   quadsag_run run SCENARIO.yaml [--seed N] [--realtime] [--log DIR] [--video] ...
+//   quadsag_run batch FILE[@SEED].. [--jobs N] [--seeds N] [--csv FILE] [--out DIR] ...
+// A run enters its own network namespace, starts quadsag_launch on a graph derived from
+// configs/graphs/sim.yaml, watches SIM_TRUTH / BT_STATUS / HEARTBEAT itself, stops the graph
+// with SIGINT and prints one JSON line. Details: tools/run/README.md.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <lcm/lcm-cpp.hpp>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "quadsag/bt_status_t.hpp"
+#include "quadsag/heartbeat_t.hpp"
+#include "quadsag/launcher/graph.hpp"
+#include "quadsag/launcher/launcher.hpp"
+#include "quadsag/scenario/scenario.hpp"
+#include "quadsag/sim_truth_t.hpp"
+#include "run_monitor.hpp"
+#include "run_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace quadsag::run {
+namespace {
+
+constexpr char kUsage[] = R"(usage:
+  quadsag_run run SCENARIO.yaml [--seed N] [--realtime] [--log DIR] [--video] [--graph FILE]
+                  [--lcm-url URL] [--wall-timeout S] [--verbose] [--no-isolate]
+  quadsag_run batch FILE[@SEED]... [--jobs N] [--seeds N] [--out DIR] [--csv FILE] [--realtime]
+                  [--wall-timeout S]
+
+run: starts the graph (default configs/graphs/sim.yaml, lockstep) in a private network
+namespace on the scenario, lets the supervisor work until the target is lifted and held
+(SIM_TRUTH), the tree fails, the robot falls or the scenario's duration of sim time passes,
+stops the graph with SIGINT and prints one JSON line:
+  {"scenario":..,"result":"grasped|not_found|lost|approach_failed|grasp_failed|fell|timeout|
+   done|error","t_found":..,"t_aligned":..,"t_approached":..,"t_grasped":..,"sim_time":..,
+   "wall_time":..,"log":..,"file":..,"seed":..,"expected":..,"pass":..,"rtf":..,"max_lift":..,
+   "reason":..}
+  --log DIR        run folder (default $QUADSAG_RUN_ROOT/run-<name>-<date>-<time>-<pid>):
+                   scenario.yaml, graph.yaml, bus.lcmlog, <process>.log, launch.log, result.json
+  --seed N         randomisation seed for the simulator (default: the file's)
+  --realtime       the simulator paced to the wall clock (default: lockstep)
+  --video          afterwards, the log as a video (quadsag_viz video), path in "video"
+  --wall-timeout S give up after S s of wall time (default 90 + 6 x the scenario's duration)
+  --verbose        the launcher's prefixed process output on stderr
+Exit status: 0 grasped, 1 any other result, 2 bad usage or scenario file.
+
+batch: runs each FILE (FILE@SEED for one seed; --seeds N runs a randomised scenario with seeds
+1..N), --jobs N at a time (default 1), each in its own namespace, and prints a table, the success
+rate, the median time of each phase and the results by count; the runs as CSV in --csv
+(default <out>/batch.csv) and JSON lines in <out>/batch.jsonl. Exit status 0 when every run got
+its scenario's expected result (mission.expect, default grasped), else 1.
+)";
+
+std::atomic<bool> g_interrupted{false};
+void OnSignal(int) {
+  g_interrupted = true;
+}
+
+double WallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+double ParsePositive(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v > 0.0)) {
+    throw UsageError(flag + " needs a positive number, got '" + text + "'");
+  }
+  return v;
+}
+
+uint64_t ParseSeed(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || text[0] == '-') {
+    throw UsageError(flag + " needs an integer >= 0, got '" + text + "'");
+  }
+  return v;
+}
+
+// The repository root: graphs and mission trees name files relative to it.
+std::string RepoRoot() {
+  if (const char* r = std::getenv("QUADSAG_REPO"); r && r[0]) return r;
+  return QUADSAG_SOURCE_DIR;
+}
+
+std::string SelfDir() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : self.parent_path().string();
+}
+
+// A path as the user meant it: relative to where they are, else to the repository root.
+std::string ResolvePath(const std::string& path) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  if (fs::exists(path)) return fs::absolute(path).lexically_normal().string();
+  const fs::path in_repo = fs::path(RepoRoot()) / path;
+  if (fs::exists(in_repo)) return in_repo.lexically_normal().string();
+  return fs::absolute(path).lexically_normal().string();
+}
+
+std::string Stamp() {
+  char buf[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", std::localtime(&now));
+  return buf;
+}
+
+std::string DescribeStatus(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    return "killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+  }
+  return "status " + std::to_string(status);
+}
+
+// The last `n` non-empty lines of a file, joined with " | " (why a process died).
+std::string Tail(const std::string& file, int n) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) lines.push_back(l);
+  std::string out;
+  for (std::size_t i = lines.size() > static_cast<std::size_t>(n) ? lines.size() - n : 0;
+       i < lines.size(); ++i)
+    out += (out.empty() ? "" : " | ") + lines[i];
+  return out;
+}
+
+bool WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  return static_cast<bool>(out);
+}
+
+// ------------------------------------------------------------------------------------- run
+
+struct RunOptions {
+  std::string scenario_file;
+  std::optional<uint64_t> seed;
+  bool realtime = false;
+  std::string log_dir;
+  bool video = false;
+  std::string graph_file;
+  std::string lcm_url;
+  std::optional<double> wall_timeout_s;
+  bool verbose = false;
+  bool isolate = true;
+};
+
+RunOptions ParseRun(const std::vector<std::string>& args) {
+  RunOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--seed")
+      o.seed = ParseSeed(a, value());
+    else if (a == "--realtime")
+      o.realtime = true;
+    else if (a == "--lockstep")
+      o.realtime = false;
+    else if (a == "--log")
+      o.log_dir = value();
+    else if (a == "--video")
+      o.video = true;
+    else if (a == "--graph")
+      o.graph_file = value();
+    else if (a == "--lcm-url")
+      o.lcm_url = value();
+    else if (a == "--wall-timeout")
+      o.wall_timeout_s = ParsePositive(a, value());
+    else if (a == "--verbose")
+      o.verbose = true;
+    else if (a == "--no-isolate")
+      o.isolate = false;
+    else if (!a.empty() && a[0] == '-')
+      throw UsageError("unknown flag '" + a + "'");
+    else if (o.scenario_file.empty())
+      o.scenario_file = a;
+    else
+      throw UsageError("one scenario per run (got '" + o.scenario_file + "' and '" + a + "')");
+  }
+  if (o.scenario_file.empty()) throw UsageError("run: which scenario? (a .yaml file)");
+  return o;
+}
+
+// Watches the launcher's events.log: a process that exits before the run stops it is an error.
+class EventsWatcher {
+ public:
+  explicit EventsWatcher(std::string file) : file_(std::move(file)) {}
+  // The first unexpected exit or failure since the last call, as a reason; empty when none.
+  std::string Poll(const std::string& run_dir) {
+    std::ifstream in(file_);
+    if (!in) return "";
+    in.seekg(static_cast<std::streamoff>(offset_));
+    std::string line, found;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // a partial line: read it whole next time
+      offset_ += line.size() + 1;
+      std::istringstream words(line);
+      std::string stamp, what, name, detail;
+      words >> stamp >> what >> name;
+      std::getline(words, detail);
+      if (!found.empty() || name == "lcm-logger") continue;
+      if (what == "exit" || what == "failed") {
+        std::string how = detail;
+        if (const auto s = detail.find("status="); s != std::string::npos)
+          how = DescribeStatus(std::atoi(detail.c_str() + s + 7));
+        found = "process '" + name + "' " + (what == "exit" ? "exited (" : "failed (") +
+                (what == "exit" ? how : detail.substr(detail.find_first_not_of(' '))) + ")";
+        const std::string tail = Tail(run_dir + "/" + name + ".log", 3);
+        if (!tail.empty()) found += "; its last output: " + tail;
+      }
+    }
+    return found;
+  }
+
+ private:
+  std::string file_;
+  std::size_t offset_ = 0;
+};
+
+struct Listener {
+  RunMonitor* monitor = nullptr;
+  double last_truth_wall = 0.0, first_truth_wall = 0.0, last_sim_time = -1.0;
+  double first_sim_time = 0.0;
+  std::map<std::string, double> heartbeat_wall;  // process -> wall time of its last heartbeat
+
+  void OnTruth(const lcm::ReceiveBuffer*, const std::string&, const sim_truth_t* m) {
+    const double t = 1e-6 * static_cast<double>(m->utime);
+    const double now = WallNow();
+    if (first_truth_wall == 0.0) {
+      first_truth_wall = now;
+      first_sim_time = t;
+    }
+    if (t > last_sim_time) {
+      last_sim_time = t;
+      last_truth_wall = now;
+    }
+    monitor->OnSimTruth(*m);
+  }
+  void OnBt(const lcm::ReceiveBuffer*, const std::string&, const bt_status_t* m) {
+    monitor->OnBtStatus(*m);
+  }
+  void OnHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const heartbeat_t* m) {
+    heartbeat_wall[m->process] = WallNow();
+  }
+  std::string Silent(const std::vector<std::string>& expected, double now, double max_age) const {
+    std::string out;
+    for (const auto& name : expected) {
+      const auto it = heartbeat_wall.find(name);
+      if (it == heartbeat_wall.end() || now - it->second > max_age)
+        out += (out.empty() ? "" : ", ") + name;
+    }
+    return out;
+  }
+};
+
+int Run(const RunOptions& opt) {
+  const double wall_start = WallNow();
+  RunRecord rec;
+  rec.file = opt.scenario_file;
+  rec.seed = opt.seed;
+  rec.result = "error";
+  auto emit = [&](int code) {
+    std::printf("%s\n", ToJson(rec).c_str());
+    std::fflush(stdout);
+    return code;
+  };
+
+  // The scenario, with the simulator's own loader: its messages are exact.
+  const std::string scenario_path = ResolvePath(opt.scenario_file);
+  scenario::Scenario sc;
+  std::string error;
+  if (!scenario::LoadScenario(scenario_path, &sc, &error, opt.seed)) {
+    std::fprintf(stderr, "quadsag_run: %s\n", error.c_str());
+    rec.scenario = fs::path(opt.scenario_file).stem().string();
+    rec.reason = error;
+    return emit(2);
+  }
+  rec.scenario = sc.name;
+  rec.expected = sc.mission.expect;
+  if (!rec.seed && !sc.randomize.empty()) rec.seed = sc.seed;
+  std::string tree;
+  if (!sc.mission.tree.empty()) {
+    tree = (fs::path(RepoRoot()) / sc.mission.tree).lexically_normal().string();
+    if (!fs::exists(tree)) {
+      rec.reason = scenario_path + ": mission.tree: no file '" + sc.mission.tree +
+                   "' (paths are relative to the repository root)";
+      std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+      return emit(2);
+    }
+  }
+
+  const std::string graph_file = opt.graph_file.empty() ? RepoRoot() + "/configs/graphs/sim.yaml"
+                                                        : ResolvePath(opt.graph_file);
+  launcher::Graph graph;
+  if (!launcher::LoadGraph(graph_file, &graph, &error)) {
+    rec.reason = error;
+    std::fprintf(stderr, "quadsag_run: %s\n", error.c_str());
+    return emit(2);
+  }
+
+  // The run folder: what was run (scenario, graph) next to what happened (log, outputs).
+  std::string run_dir = opt.log_dir;
+  if (run_dir.empty()) {
+    const char* root = std::getenv("QUADSAG_RUN_ROOT");
+    run_dir = std::string(root && root[0] ? root : "runs") + "/run-" + sc.name + "-" + Stamp() +
+              "-" + std::to_string(getpid());
+  }
+  run_dir = fs::absolute(run_dir).lexically_normal().string();
+  std::error_code ec;
+  fs::create_directories(run_dir, ec);
+  if (ec || !fs::is_directory(run_dir)) {
+    rec.reason = "cannot create the run folder " + run_dir + ": " + ec.message();
+    std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+    return emit(2);
+  }
+  fs::copy_file(scenario_path, run_dir + "/scenario.yaml", fs::copy_options::overwrite_existing,
+                ec);
+  GraphOverrides ov;
+  ov.scenario_path = run_dir + "/scenario.yaml";
+  ov.seed = opt.seed;
+  ov.realtime = opt.realtime;
+  ov.target_class = sc.target.object_class;
+  ov.tree_path = tree;
+  std::string graph_text;
+  if (ec || !DeriveGraph(graph_file, ov, &graph_text, &error) ||
+      !WriteText(run_dir + "/graph.yaml", graph_text)) {
+    rec.reason = ec ? "cannot copy the scenario into " + run_dir + ": " + ec.message()
+                    : (error.empty() ? "cannot write " + run_dir + "/graph.yaml" : error);
+    std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+    return emit(2);
+  }
+  rec.log = run_dir + "/bus.lcmlog";
+
+  // A private bus before any LCM instance or thread exists.
+  if (opt.isolate) {
+    switch (launcher::EnterPrivateNetwork(&error)) {
+      case launcher::Isolation::kIsolated:
+        break;
+      case launcher::Isolation::kUnavailable:
+        std::fprintf(stderr,
+                     "quadsag_run: no network namespace (%s); running on this host's loopback "
+                     "with ttl=0\n",
+                     error.c_str());
+        break;
+      case launcher::Isolation::kBroken:
+        rec.reason = "network namespace without a working loopback: " + error;
+        std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+        return emit(1);
+    }
+  }
+  const std::string url = launcher::WithTtlZero(
+      launcher::ResolveLcmUrl(opt.lcm_url, std::getenv("LCM_DEFAULT_URL"), graph.lcm_url));
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    rec.reason = "cannot open the LCM bus at '" + url + "'";
+    std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+    return emit(1);
+  }
+  MonitorConfig mc;
+  mc.lift_height = sc.success.lift_height;
+  mc.hold_time = sc.success.hold_time;
+  mc.duration = sc.duration;
+  mc.expect_grasp = sc.mission.tree.empty();
+  RunMonitor monitor(mc);
+  Listener listener;
+  listener.monitor = &monitor;
+  lcm.subscribe("SIM_TRUTH", &Listener::OnTruth, &listener);
+  lcm.subscribe("BT_STATUS", &Listener::OnBt, &listener)->setQueueCapacity(1000);
+  lcm.subscribe("HEARTBEAT", &Listener::OnHeartbeat, &listener)->setQueueCapacity(200);
+
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+
+  const std::string launcher_exe = SelfDir() + "/quadsag_launch";
+  std::vector<std::string> largs = {
+      launcher_exe, run_dir + "/graph.yaml", "--record", "--run-dir", run_dir, "--lcm-url", url};
+  const pid_t launcher_pid = fork();
+  if (launcher_pid < 0) {
+    rec.reason = std::string("fork: ") + std::strerror(errno);
+    return emit(1);
+  }
+  if (launcher_pid == 0) {
+    // Own process group: a terminal's Ctrl-C reaches quadsag_run, which stops the graph in order.
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    const std::string out_file = run_dir + "/launch.log";
+    const int fd = open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (opt.verbose) {
+      dup2(STDERR_FILENO, STDOUT_FILENO);
+    } else if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+    }
+    if (chdir(RepoRoot().c_str()) != 0) _exit(126);  // graphs name configs from the root
+    std::vector<char*> argv;
+    for (auto& a : largs) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "quadsag_run: cannot start %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  setpgid(launcher_pid, launcher_pid);
+
+  std::vector<std::string> names;
+  for (const auto& p : graph.processes) names.push_back(p.name);
+  const double startup_limit_s = 90.0;  // the simulator's ready timeout is 30 s of that
+  const double stall_limit_s = 30.0;
+  const double wall_limit_s = opt.wall_timeout_s.value_or(90.0 + 6.0 * sc.duration);
+  EventsWatcher events(run_dir + "/events.log");
+  int launcher_status = 0;
+  bool launcher_gone = false;
+  while (!monitor.finished()) {
+    lcm.handleTimeout(100);
+    const double now = WallNow();
+    if (g_interrupted) {
+      monitor.Fail("interrupted");
+      break;
+    }
+    if (const std::string why = events.Poll(run_dir); !why.empty()) {
+      monitor.Fail(why);
+      break;
+    }
+    if (waitpid(launcher_pid, &launcher_status, WNOHANG) == launcher_pid) {
+      launcher_gone = true;
+      const std::string tail = Tail(run_dir + "/launch.log", 2);
+      monitor.Fail("the launcher ended early (" + DescribeStatus(launcher_status) + ")" +
+                   (tail.empty() ? "" : ": " + tail));
+      break;
+    }
+    if (!monitor.has_truth() && now - wall_start > startup_limit_s) {
+      const std::string silent = listener.Silent(names, now, 1e9);
+      monitor.Fail("no SIM_TRUTH on the bus " + std::to_string(static_cast<int>(startup_limit_s)) +
+                   " s after the start" +
+                   (silent.empty() ? "" : " (no heartbeat yet from: " + silent + ")"));
+      break;
+    }
+    if (monitor.has_truth() && now - listener.last_truth_wall > stall_limit_s) {
+      const std::string silent = listener.Silent(names, now, 5.0);
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "sim time stopped at %.2f s for %.0f s of wall time",
+                    listener.last_sim_time, stall_limit_s);
+      monitor.Fail(buf + (silent.empty() ? std::string(" (every process sends heartbeats)")
+                                         : " (no heartbeat for 5 s from: " + silent + ")"));
+      break;
+    }
+    if (now - wall_start > wall_limit_s) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "wall-clock limit of %.0f s reached at %.2f s of sim time",
+                    wall_limit_s, listener.last_sim_time);
+      monitor.Fail(buf);
+      break;
+    }
+  }
+  const double run_end = WallNow();
+
+  // Stop the graph: SIGINT, the launcher stops its processes in reverse dependency order and
+  // the logger last. SIGKILL to its group if it has not finished 20 s later.
+  if (!launcher_gone) {
+    kill(launcher_pid, SIGINT);
+    const double deadline = WallNow() + 20.0;
+    while (waitpid(launcher_pid, &launcher_status, WNOHANG) == 0) {
+      if (WallNow() > deadline) {
+        std::fprintf(stderr, "quadsag_run: the launcher did not stop in 20 s; killing it\n");
+        kill(-launcher_pid, SIGKILL);
+        waitpid(launcher_pid, &launcher_status, 0);
+        break;
+      }
+      usleep(50 * 1000);
+    }
+  }
+
+  const Outcome& out = monitor.outcome();
+  rec.result = ResultName(out.result);
+  rec.reason = out.reason;
+  rec.t_found = out.t_found;
+  rec.t_aligned = out.t_aligned;
+  rec.t_approached = out.t_approached;
+  rec.t_grasped = out.t_grasped;
+  rec.sim_time = out.sim_time;
+  rec.max_lift = out.max_lift;
+  rec.wall_time = WallNow() - wall_start;
+  if (listener.first_truth_wall > 0.0 && run_end > listener.first_truth_wall)
+    rec.rtf =
+        (listener.last_sim_time - listener.first_sim_time) / (run_end - listener.first_truth_wall);
+  if (!fs::exists(rec.log)) rec.log.clear();
+
+  if (opt.video && !rec.log.empty()) {
+    const std::string avi = run_dir + "/bus.avi";
+    const std::string cmd = "'" + SelfDir() + "/quadsag_viz' video '" + rec.log + "' --out '" +
+                            avi + "' --scenario '" + run_dir + "/scenario.yaml' >'" + run_dir +
+                            "/video.log' 2>&1";
+    if (std::system(cmd.c_str()) == 0 && fs::exists(avi)) {
+      rec.video = avi;
+    } else {
+      std::fprintf(stderr, "quadsag_run: the video failed: %s (see %s/video.log)\n",
+                   Tail(run_dir + "/video.log", 2).c_str(), run_dir.c_str());
+    }
+  }
+  WriteText(run_dir + "/result.json", ToJson(rec) + "\n");
+  std::fprintf(stderr, "quadsag_run: %s: %s: %s\n", sc.name.c_str(), rec.result.c_str(),
+               rec.reason.c_str());
+  return emit(rec.result == "grasped" ? 0 : 1);
+}
+
+// ----------------------------------------------------------------------------------- batch
+
+struct BatchItem {
+  std::string file;
+  std::optional<uint64_t> seed;
+};
+
+struct BatchOptions {
+  std::vector<BatchItem> items;
+  int jobs = 1;
+  int seeds = 0;
+  std::string out_dir;
+  std::string csv;
+  bool realtime = false;
+  std::optional<double> wall_timeout_s;
+};
+
+BatchOptions ParseBatch(const std::vector<std::string>& args) {
+  BatchOptions o;
+  std::vector<std::string> files;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--jobs")
+      o.jobs = static_cast<int>(ParsePositive(a, value()));
+    else if (a == "--seeds")
+      o.seeds = static_cast<int>(ParsePositive(a, value()));
+    else if (a == "--out")
+      o.out_dir = value();
+    else if (a == "--csv")
+      o.csv = value();
+    else if (a == "--realtime")
+      o.realtime = true;
+    else if (a == "--wall-timeout")
+      o.wall_timeout_s = ParsePositive(a, value());
+    else if (!a.empty() && a[0] == '-')
+      throw UsageError("unknown flag '" + a + "'");
+    else
+      files.push_back(a);
+  }
+  if (files.empty()) throw UsageError("batch: which scenarios? (.yaml files)");
+  for (const auto& f : files) {
+    const auto at = f.rfind('@');
+    if (at != std::string::npos && at + 1 < f.size() && f.find('/', at) == std::string::npos) {
+      o.items.push_back({f.substr(0, at), ParseSeed("FILE@SEED", f.substr(at + 1))});
+    } else {
+      o.items.push_back({f, std::nullopt});
+    }
+  }
+  return o;
+}
+
+int Batch(BatchOptions opt) {
+  const double wall_start = WallNow();
+  // Check every file first: a typo should not surface an hour into the batch.
+  std::vector<BatchItem> runs;
+  int bad = 0;
+  for (const auto& item : opt.items) {
+    scenario::Scenario sc;
+    std::string error;
+    if (!scenario::LoadScenario(ResolvePath(item.file), &sc, &error, item.seed)) {
+      std::fprintf(stderr, "quadsag_run: %s\n", error.c_str());
+      ++bad;
+      continue;
+    }
+    if (!item.seed && opt.seeds > 0 && !sc.randomize.empty()) {
+      for (int s = 1; s <= opt.seeds; ++s) runs.push_back({item.file, static_cast<uint64_t>(s)});
+    } else {
+      runs.push_back(item);
+    }
+  }
+  if (bad > 0) {
+    std::fprintf(stderr, "quadsag_run: batch: %d scenario file(s) do not load; nothing run\n", bad);
+    return 2;
+  }
+  std::string out_dir = opt.out_dir;
+  if (out_dir.empty()) {
+    const char* root = std::getenv("QUADSAG_RUN_ROOT");
+    out_dir = std::string(root && root[0] ? root : "runs") + "/batch-" + Stamp();
+  }
+  out_dir = fs::absolute(out_dir).lexically_normal().string();
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (opt.csv.empty()) opt.csv = out_dir + "/batch.csv";
+  std::fprintf(stderr, "quadsag_run: batch of %zu runs, %d at a time, into %s\n", runs.size(),
+               opt.jobs, out_dir.c_str());
+
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const std::string self = SelfDir() + "/quadsag_run";
+  std::vector<RunRecord> records(runs.size());
+  std::map<pid_t, std::size_t> running;
+  std::vector<int> slot_of(runs.size(), 0);
+  std::vector<bool> slot_busy(opt.jobs, false);
+  std::size_t next = 0, done = 0;
+  while (done < runs.size()) {
+    while (!g_interrupted && next < runs.size() && static_cast<int>(running.size()) < opt.jobs) {
+      const std::size_t i = next++;
+      int slot = 0;
+      while (slot_busy[slot]) ++slot;
+      slot_busy[slot] = true;
+      slot_of[i] = slot;
+      char name[32];
+      std::snprintf(name, sizeof(name), "%03zu-", i + 1);
+      const std::string stem = fs::path(runs[i].file).stem().string();
+      const std::string dir =
+          out_dir + "/" + name + stem + (runs[i].seed ? "-s" + std::to_string(*runs[i].seed) : "");
+      fs::create_directories(dir, ec);
+      // A port per slot: where no namespace can be made, parallel runs still get their own bus.
+      const std::string url =
+          "udpm://239.255.76.67:" + std::to_string(7700 + slot) + "?ttl=0&recv_buf_size=4194304";
+      std::vector<std::string> args = {self, "run", runs[i].file, "--log", dir, "--lcm-url", url};
+      if (runs[i].seed) args.insert(args.end(), {"--seed", std::to_string(*runs[i].seed)});
+      if (opt.realtime) args.push_back("--realtime");
+      if (opt.wall_timeout_s) {
+        args.insert(args.end(), {"--wall-timeout", std::to_string(*opt.wall_timeout_s)});
+      }
+      const pid_t pid = fork();
+      if (pid == 0) {
+        const int out = open((dir + "/run.json").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int err = open((dir + "/run.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (out >= 0) dup2(out, STDOUT_FILENO);
+        if (err >= 0) dup2(err, STDERR_FILENO);
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(argv[0], argv.data());
+        _exit(127);
+      }
+      if (pid < 0) {
+        records[i].scenario = stem;
+        records[i].result = "error";
+        records[i].reason = std::string("fork: ") + std::strerror(errno);
+        slot_busy[slot] = false;
+        ++done;
+        continue;
+      }
+      records[i].file = runs[i].file;
+      records[i].log = dir;  // replaced by the run's own line
+      running[pid] = i;
+    }
+    if (running.empty()) break;  // interrupted with nothing left running
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        for (const auto& [p, i] : running) kill(p, SIGINT);  // each run stops its graph
+        continue;
+      }
+      break;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t i = it->second;
+    running.erase(it);
+    slot_busy[slot_of[i]] = false;
+    ++done;
+    const std::string dir = records[i].log;
+    std::ifstream in(dir + "/run.json");
+    std::string line, last;
+    while (std::getline(in, line))
+      if (!line.empty()) last = line;
+    RunRecord r;
+    if (!FromJson(last, &r)) {
+      r.scenario = fs::path(runs[i].file).stem().string();
+      r.file = runs[i].file;
+      r.seed = runs[i].seed;
+      r.result = "error";
+      r.reason = "the run printed no result (" + DescribeStatus(status) +
+                 "): " + Tail(dir + "/run.err", 2);
+    }
+    records[i] = r;
+    std::fprintf(stderr, "[%zu/%zu] %s%s: %s (%.0f s wall) %s\n", done, runs.size(),
+                 r.scenario.c_str(), r.seed ? ("@" + std::to_string(*r.seed)).c_str() : "",
+                 r.result.c_str(), r.wall_time, r.reason.c_str());
+  }
+  records.resize(std::min(records.size(), next));
+  const std::string table = BatchTable(records, WallNow() - wall_start);
+  std::printf("%s", table.c_str());
+  std::string jsonl;
+  bool all_pass = !records.empty() && !g_interrupted;
+  for (const auto& r : records) {
+    jsonl += ToJson(r) + "\n";
+    all_pass = all_pass && r.pass();
+  }
+  WriteText(out_dir + "/batch.jsonl", jsonl);
+  WriteText(out_dir + "/summary.txt", table);
+  if (!WriteText(opt.csv, BatchCsv(records))) {
+    std::fprintf(stderr, "quadsag_run: cannot write %s\n", opt.csv.c_str());
+  }
+  std::printf("CSV: %s\n", opt.csv.c_str());
+  return all_pass ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace quadsag::run
+
+int main(int argc, char** argv) {
+  using namespace quadsag::run;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
+      std::fputs(kUsage, args.empty() ? stderr : stdout);
+      return args.empty() ? 2 : 0;
+    }
+    const std::string cmd = args[0];
+    args.erase(args.begin());
+    for (const auto& a : args)
+      if (a == "-h" || a == "--help") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      }
+    if (cmd == "run") return Run(ParseRun(args));
+    if (cmd == "batch") return Batch(ParseBatch(args));
+    throw UsageError("unknown command '" + cmd + "' (run or batch)");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "quadsag_run: %s\n\n%s", e.what(), kUsage);
+    return 2;
+  }
+}

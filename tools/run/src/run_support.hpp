@@ -1,0 +1,60 @@
+#pragma once
+// The pieces of quadsag_run that are not process control: the per-run graph (the shared graph
+// with this run's scenario, seed, mode and target), the result line (JSON), reading it back in
+// a batch, and the batch summary. Unit-tested in test/run_support_test.cpp.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "run_monitor.hpp"
+
+namespace quadsag::run {
+
+struct GraphOverrides {
+  std::string scenario_path;  // absolute: the run folder's scenario.yaml
+  std::optional<uint64_t> seed;
+  bool realtime = false;  // else lockstep
+  std::string target_class;
+  std::string tree_path;  // empty: the supervisor's default tree
+};
+
+// The graph text with process "sim" started on the run's scenario (--scenario, --seed,
+// --lockstep|--realtime) and "supervisor" on its target (--target, --tree). False with *error
+// when the graph cannot be read or lacks either process.
+bool DeriveGraph(const std::string& graph_file, const GraphOverrides& o, std::string* text,
+                 std::string* error);
+
+struct RunRecord {
+  std::string scenario;  // name
+  std::string file;
+  std::optional<uint64_t> seed;
+  std::string result;  // ResultName
+  std::string expected;
+  std::string reason;
+  std::optional<double> t_found, t_aligned, t_approached, t_grasped;
+  double sim_time = 0.0;
+  double wall_time = 0.0;
+  double rtf = 0.0;  // sim time / wall time while the simulator ran
+  double max_lift = 0.0;
+  std::string log;
+  std::string video;
+  bool pass() const { return !result.empty() && result == expected; }
+};
+
+// One line, no newline. Times are null when not reached.
+std::string ToJson(const RunRecord& r);
+// Reads a line ToJson wrote (flat object); false when it is not one.
+bool FromJson(const std::string& line, RunRecord* r);
+
+std::string JsonEscape(const std::string& s);
+
+// The middle value (mean of the two middle ones for an even count); none for no values.
+std::optional<double> Median(std::vector<double> values);
+
+// The batch table and summary (success rate, per-phase medians, results by count) as text,
+// and the runs as CSV (header + one row per run).
+std::string BatchTable(const std::vector<RunRecord>& runs, double wall_s);
+std::string BatchCsv(const std::vector<RunRecord>& runs);
+
+}  // namespace quadsag::run
