@@ -1,5 +1,5 @@
-# Thesis experiment: approach to a moving object. The bottle slides 0.6 m to the left from 6 s
-# to 12 s (while the robot aligns and walks) and then stays; the base yaw rate follows the
+# Thesis experiment: approach to a moving object. The bottle slides 0.6 m to the left from 1 s
+# to 7 s (while the robot aligns and walks) and then stays; the base yaw rate follows the
 # end-effector's yaw error. Ends "done" at 0.60 m.
 name: approach_moving
 seed: 1
@@ -17,4 +17,4 @@ objects:
     color: [200, 30, 30]
     pose: {xyz: [2.8, 0.0, 0.11]}
     motion:
-      - {t: 6.0, v: [0.0, 0.1, 0.0], for: 6.0}
+      - {t: 1.0, v: [0.0, 0.1, 0.0], for: 6.0}

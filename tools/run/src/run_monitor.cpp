@@ -67,6 +67,17 @@ void RunMonitor::OnSimTruth(const sim_truth_t& msg) {
   has_truth_ = true;
   out_.sim_time = t;
   if (msg.target_lift > out_.max_lift) out_.max_lift = msg.target_lift;
+  // Which other object ends up in the gripper: a distractor grasped instead of the target.
+  if (start_z_.size() != msg.objects.size()) {
+    start_z_.clear();
+    for (const auto& o : msg.objects) start_z_.push_back(o.p_W[2]);
+  }
+  for (std::size_t i = 0; i < msg.objects.size(); ++i) {
+    const auto& o = msg.objects[i];
+    if (o.name != msg.target_name && o.gripper_contacts >= 2 &&
+        o.p_W[2] - start_z_[i] >= config_.lift_height)
+      out_.held_instead = o.name;
+  }
 
   if (msg.robot_fallen) {
     Finish(Result::kFell, "the robot fell at " + Seconds(t) + " (phase " +
@@ -92,9 +103,11 @@ void RunMonitor::OnSimTruth(const sim_truth_t& msg) {
     return;
   }
   if (tree_success_ && t > *tree_success_ + config_.hold_time + config_.confirm_grace) {
-    Finish(Result::kGraspFailed, "the supervisor reported success at " + Seconds(*tree_success_) +
-                                     " but SIM_TRUTH shows no lifted and held target (max lift " +
-                                     Meters(out_.max_lift) + ")");
+    Finish(Result::kGraspFailed,
+           "the supervisor reported success at " + Seconds(*tree_success_) +
+               " but SIM_TRUTH shows no lifted and held target (max lift " + Meters(out_.max_lift) +
+               ")" +
+               (out_.held_instead.empty() ? "" : "; it holds '" + out_.held_instead + "' instead"));
     return;
   }
   if (t >= config_.duration) {

@@ -5,6 +5,7 @@
 // feeds it decoded messages and asks whether the run is over (unit-tested on fabricated ones).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "quadsag/bt_status_t.hpp"
 #include "quadsag/sim_truth_t.hpp"
@@ -44,6 +45,7 @@ struct Outcome {
   double sim_time = 0.0;                                              // the last SIM_TRUTH time
   double max_lift = 0.0;                                              // m, highest target lift seen
   std::string last_phase;
+  std::string held_instead;  // another object lifted and held (a distractor grasped), if any
 };
 
 class RunMonitor {
@@ -68,6 +70,7 @@ class RunMonitor {
   MonitorConfig config_;
   Outcome out_;
   bool has_truth_ = false;
+  std::vector<double> start_z_;  // per SIM_TRUTH object, its first height
   bool has_bt_ = false;
   std::optional<double> hold_start_;    // s, the current lifted-and-held interval began
   std::optional<double> tree_success_;  // s, the tree reported success

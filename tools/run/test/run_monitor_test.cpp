@@ -153,6 +153,30 @@ TEST(RunMonitor, SimTruthOutranksTheTree) {
   EXPECT_EQ(s.outcome().result, Result::kGraspFailed);
 }
 
+TEST(RunMonitor, ADistractorInTheGripperIsNamed) {
+  RunMonitor m({});
+  auto truth = [](double t, double z2, int contacts) {
+    sim_truth_t s = Truth(t, 0.0, false);
+    s.target_name = "ball1";
+    object_truth_t a{}, b{};
+    a.name = "ball1";
+    a.p_W[2] = 0.04;
+    b.name = "ball2";
+    b.p_W[2] = z2;
+    b.gripper_contacts = contacts;
+    s.objects = {a, b};
+    s.num_objects = 2;
+    return s;
+  };
+  m.OnSimTruth(truth(1.0, 0.04, 0));
+  m.OnBtStatus(Bt(20, "done", bt_transition_t::SUCCESS));
+  m.OnSimTruth(truth(21.0, 0.30, 2));
+  m.OnSimTruth(truth(26.5, 0.30, 2));
+  EXPECT_EQ(m.outcome().result, Result::kGraspFailed);
+  EXPECT_NE(m.outcome().reason.find("it holds 'ball2' instead"), std::string::npos)
+      << m.outcome().reason;
+}
+
 TEST(RunMonitor, AnExperimentTreeEndsDoneOnSuccess) {
   MonitorConfig c;
   c.expect_grasp = false;
