@@ -62,6 +62,7 @@ max_backward_speed: 0.1
 distance_tolerance: 0.02
 workspace_reach: 0.50       # m: pre-grasp between min_reach and this from A in the base xy plane
 min_reach: 0.30
+max_grasp_bearing: 0.35     # rad: the base turns until the pre-grasp is this close to ahead of A
 # Grasp stance (BASE_ADJUST_PITCH): from 0.596 m the arm cannot reach below about 0.2 m, so
 # grasps lower than crouch_below (m above the ground) crouch the trunk and pitch it nose-down.
 crouch_below: 0.35

@@ -42,7 +42,7 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 namespace ch = bus::channels;
 
-enum class Kind { kBottle, kBox };
+enum class Kind { kBottle, kBox, kBall };
 struct Placement {
   Kind kind = Kind::kBottle;
   bool table = false;
@@ -50,10 +50,14 @@ struct Placement {
   double yaw = 0;
 };
 
+const char* KindName(Kind k) {
+  return k == Kind::kBottle ? "bottle" : k == Kind::kBox ? "box" : "ball";
+}
+
 std::string Describe(const Placement& p) {
   char buf[128];
   std::snprintf(buf, sizeof(buf), "%-6s %-6s x %.2f y %+.2f yaw %+.2f",
-                p.kind == Kind::kBottle ? "bottle" : "box", p.table ? "table" : "ground", p.p_B.x(),
+                KindName(p.kind), p.table ? "table" : "ground", p.p_B.x(),
                 p.p_B.y(), p.yaw);
   return buf;
 }
@@ -70,6 +74,11 @@ std::string ScenarioYaml(const Placement& p) {
                   "length: 0.22}, mass: 0.4, friction: 0.9, color: [200, 30, 30], pose: {xyz: "
                   "[%.4f, %.4f, %.4f], rpy: [0, 0, %.4f]}}\n",
                   p.p_B.x(), p.p_B.y(), support + 0.11, p.yaw);
+  } else if (p.kind == Kind::kBall) {
+    std::snprintf(obj, sizeof(obj),
+                  "  - {name: target, class: ball, shape: sphere, size: {radius: 0.04}, mass: "
+                  "0.2, friction: 0.9, color: [40, 180, 60], pose: {xyz: [%.4f, %.4f, %.4f]}}\n",
+                  p.p_B.x(), p.p_B.y(), support + 0.04);
   } else {
     std::snprintf(obj, sizeof(obj),
                   "  - {name: target, class: box, shape: box, size: {x: 0.05, y: 0.07, z: 0.12}, "
@@ -80,7 +89,7 @@ std::string ScenarioYaml(const Placement& p) {
   std::string yaml =
       "name: grasp_placement\nduration: 60\nrobot: {base: {xyz: [0, 0, 0.60]}}\n"
       "target: {class: " +
-      std::string(p.kind == Kind::kBottle ? "bottle" : "box") + "}\nobjects:\n" + obj;
+      std::string(KindName(p.kind)) + "}\nobjects:\n" + obj;
   if (p.table) {
     char table[256];
     // The table's near edge 0.2 m in front of the object's centre... and never under the trunk.
@@ -383,7 +392,8 @@ std::vector<Placement> Placements(int n) {
   std::vector<Placement> list;
   for (int i = 0; i < n; ++i) {
     Placement p;
-    p.kind = i % 2 == 0 ? Kind::kBottle : Kind::kBox;
+    // Bottles and boxes alternate for the first 20 (issue 8's set); balls after them.
+    p.kind = i >= 20 ? Kind::kBall : i % 2 == 0 ? Kind::kBottle : Kind::kBox;
     p.table = (i / 2) % 2 == 1;
     p.p_B = Vector3d(uniform(1.6, 1.9), uniform(-0.3, 0.3), 0);
     p.yaw = uniform(-1.5, 1.5);
@@ -393,7 +403,7 @@ std::vector<Placement> Placements(int n) {
 }
 
 TEST(GraspSim, TopGraspLiftsObjectsOnTheGroundAndOnATable) {
-  int n = 20;
+  int n = 24;
   if (const char* env = std::getenv("QUADSAG_GRASP_PLACEMENTS")) n = std::max(1, std::atoi(env));
   // QUADSAG_GRASP_ONLY=i runs placement i alone (with QUADSAG_GRASP_TRACE, to debug it).
   const char* only_env = std::getenv("QUADSAG_GRASP_ONLY");

@@ -4,10 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <sstream>
 #include <string>
 
 #include "graph_harness.hpp"
+#include "quadsag/arm_status_t.hpp"
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/robot_state_t.hpp"
+#include "quadsag/sag_command_t.hpp"
 #include "quadsag/bus/channels.hpp"
 #include "quadsag/bus/subscriber.hpp"
 
@@ -22,12 +28,14 @@ struct MissionResult {
   bool fell = false;
 };
 
-MissionResult RunMission(const std::string& scenario_file, double timeout_s) {
+MissionResult RunMission(const std::string& scenario_file, double timeout_s,
+                         std::optional<uint64_t> seed = std::nullopt) {
   MissionResult r;
   std::string error;
   scenario::Scenario scenario;
-  EXPECT_TRUE(scenario::LoadScenario(testing::SourcePath(scenario_file), &scenario, &error))
+  EXPECT_TRUE(scenario::LoadScenario(testing::SourcePath(scenario_file), &scenario, &error, seed))
       << error;
+  const bool trace = std::getenv("QUADSAG_SAG_TRACE") != nullptr;
   testing::GraphOptions options;
   options.supervisor = true;
   auto graph = testing::GraphHarness::Create(scenario, options, &error);
@@ -35,16 +43,43 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s) {
   if (!graph) return r;
   bus::Subscriber<bt_status_t> bt(graph->bus(), bus::channels::kBtStatus, 16,
                                   [&](const bt_status_t& s) {
+                                    if (trace) {
+                                      for (const bt_transition_t& tr : s.transitions) {
+                                        if (tr.current == 3 || tr.current == 2) {  // FAILURE, SUCCESS
+                                          const auto cut = tr.node_path.rfind("Grasp/");
+                                          std::printf("  %7.2f s  %s %s\n", s.utime * 1e-6,
+                                                      tr.current == 3 ? "FAIL" : "ok  ",
+                                                      tr.node_path.substr(cut == std::string::npos ? 0 : cut).c_str());
+                                        }
+                                      }
+                                    }
                                     if (s.phase != r.last_phase) {
                                       std::printf("  %7.2f s  phase %s\n", s.utime * 1e-6,
                                                   s.phase.c_str());
                                       r.last_phase = s.phase;
                                     }
                                   });
+  bus::Subscriber<arm_status_t> arm_status(graph->bus(), bus::channels::kArmStatus, 4);
+  bus::Subscriber<sag_command_t> sag_command(graph->bus(), bus::channels::kSagCommand, 4);
+  bus::Subscriber<robot_state_t> state(graph->bus(), bus::channels::kRobotState, 4);
   double held_since = -1;
   graph->RunUntil(
       [&] {
         const sim_truth_t t = graph->Truth();
+        if (trace && r.last_phase == "grasp" && arm_status.has_message() &&
+            arm_status.latest().utime % 500000 < 50000) {
+          const arm_status_t& a = arm_status.latest();
+          const sag_command_t& c = sag_command.latest();
+          std::printf("           arm %3d base %2d reached %6x ee_W %+.2f %+.2f %+.2f grip %.3f in %d "
+                      "tcp %+.2f %+.2f %+.2f target %+.2f %+.2f %+.2f\n",
+                      a.active_arm_units, a.active_base_units, a.reached, a.p_W_ee[0], a.p_W_ee[1],
+                      a.p_W_ee[2], a.gripper_opening, a.object_in_gripper, c.grasp.p_W_tcp[0],
+                      c.grasp.p_W_tcp[1], c.grasp.p_W_tcp[2], t.objects[0].p_W[0], t.objects[0].p_W[1],
+                      t.objects[0].p_W[2]);
+          const robot_state_t& q = state.latest();
+          std::printf("           q %+.2f %+.2f %+.2f %+.2f %+.2f %+.2f %+.2f tau %+.1f %+.1f %+.1f %+.1f %+.1f %+.1f %+.1f\n", q.arm_q[0], q.arm_q[1], q.arm_q[2],
+                      q.arm_q[3], q.arm_q[4], q.arm_q[5], q.arm_q[6], q.arm_tau[0], q.arm_tau[1], q.arm_tau[2], q.arm_tau[3], q.arm_tau[4], q.arm_tau[5], q.arm_tau[6]);
+        }
         r.max_lift = std::max(r.max_lift, t.target_lift);
         r.fell = r.fell || t.robot_fallen;
         const bool holding = t.object_lifted && t.object_held;
@@ -61,6 +96,25 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s) {
               scenario_file.c_str(), r.grasped ? "grasped" : "NOT grasped", graph->time(),
               r.max_lift, r.last_phase.c_str(), r.fell ? ", robot fell" : "");
   return r;
+}
+
+// QUADSAG_SAG_SCENARIOS="file.yaml[@seed] ..." runs those missions instead (a quick in-process
+// batch while tuning; `tools/sag batch` is the real one).
+TEST(SagGraph, ScenariosFromTheEnvironment) {
+  const char* list = std::getenv("QUADSAG_SAG_SCENARIOS");
+  if (list == nullptr) GTEST_SKIP() << "QUADSAG_SAG_SCENARIOS not set";
+  std::istringstream in(list);
+  std::string item;
+  int runs = 0, grasped = 0;
+  while (in >> item) {
+    std::optional<uint64_t> seed;
+    const auto at = item.find('@');
+    if (at != std::string::npos) seed = std::stoull(item.substr(at + 1));
+    const MissionResult r = RunMission(item.substr(0, at), 120.0, seed);
+    ++runs;
+    grasped += r.grasped ? 1 : 0;
+  }
+  std::printf("grasped %d of %d\n", grasped, runs);
 }
 
 TEST(SagGraph, GraspsTheBottleOnTheGround) {

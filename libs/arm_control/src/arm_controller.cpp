@@ -364,7 +364,7 @@ void ArmController::RunBase(const sag_command_t& sag, int32_t base_units) {
       bool reached = false;
       add(MoveForwardGrasp(p_A_pre, k.min_reach, k.workspace_reach, k.forward_kp,
                            k.max_forward_speed, k.max_backward_speed, k.distance_tolerance,
-                           &reached));
+                           k.yaw_kp, k.max_yaw_rate, k.max_grasp_bearing, &reached));
       mark(reached, Cmd::BASE_MOVE_FORWARD_GRASP);
     }
     if (Has(base_units, Cmd::BASE_ADJUST_PITCH)) {

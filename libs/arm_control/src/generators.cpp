@@ -259,14 +259,17 @@ BaseTwist RotateYawAsEe(double yaw_error, double kp, double max_yaw_rate, double
 
 BaseTwist MoveForwardGrasp(const Eigen::Vector3d& p_A_pregrasp, double min_reach, double reach,
                            double kp, double max_speed, double max_backward_speed, double tolerance,
-                           bool* reached) {
+                           double yaw_kp, double max_yaw_rate, double max_bearing, bool* reached) {
   BaseTwist t;
   const double r = p_A_pregrasp.head<2>().norm();
   double e = 0;  // signed distance outside [min_reach, reach]
   if (r > reach) e = r - reach;
   if (r < min_reach) e = r - min_reach;
   t.v_B.x() = std::clamp(kp * e, -max_backward_speed, max_speed);
-  *reached = e <= tolerance && e >= -tolerance;
+  // Face the grasp too: the arm reaches far less to the side, and the pitch only helps ahead.
+  const double bearing = r > 1e-6 ? std::atan2(p_A_pregrasp.y(), p_A_pregrasp.x()) : 0.0;
+  t.w_B.z() = std::clamp(yaw_kp * bearing, -max_yaw_rate, max_yaw_rate);
+  *reached = e <= tolerance && e >= -tolerance && std::abs(bearing) <= max_bearing;
   return t;
 }
 

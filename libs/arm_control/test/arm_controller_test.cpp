@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "quadsag/testing/allocation_counter.hpp"
-
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +9,7 @@
 #include <new>
 
 #include "quadsag/model/description.hpp"
+#include "quadsag/testing/allocation_counter.hpp"
 
 // Allocations are counted by quadsag::testing (linked into this test).
 

@@ -225,17 +225,26 @@ TEST(BaseGenerators, ForwardAndYawFromTheEndEffectorObjectGeometry) {
 TEST(BaseGenerators, GraspWorkspaceAndPitch) {
   bool reached = true;
   // Too far: forward at the speed limit; inside [min_reach, reach]: still; too close: backward.
-  EXPECT_DOUBLE_EQ(
-      MoveForwardGrasp(Vector3d(1.0, 0, -0.4), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, &reached).v_B.x(),
-      0.3);
+  EXPECT_DOUBLE_EQ(MoveForwardGrasp(Vector3d(1.0, 0, -0.4), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, 1.5, 0.5,
+                                    0.35, &reached)
+                       .v_B.x(),
+                   0.3);
   EXPECT_FALSE(reached);
-  EXPECT_DOUBLE_EQ(
-      MoveForwardGrasp(Vector3d(0.4, 0.1, 0), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, &reached).v_B.x(),
-      0.0);
+  EXPECT_DOUBLE_EQ(MoveForwardGrasp(Vector3d(0.4, 0.1, 0), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, 1.5, 0.5,
+                                    0.35, &reached)
+                       .v_B.x(),
+                   0.0);
   EXPECT_TRUE(reached);
   EXPECT_NEAR(
-      MoveForwardGrasp(Vector3d(0.2, 0, 0), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, &reached).v_B.x(), -0.1,
-      1e-12);
+      MoveForwardGrasp(Vector3d(0.2, 0, 0), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02, 1.5, 0.5, 0.35, &reached)
+          .v_B.x(),
+      -0.1, 1e-12);
+  EXPECT_FALSE(reached);
+  // In reach but 0.6 rad to the left: turn left until within max_bearing.
+  const BaseTwist turn = MoveForwardGrasp(Vector3d(0.33, 0.23, 0), 0.3, 0.5, 1.0, 0.3, 0.1, 0.02,
+                                          1.5, 0.5, 0.35, &reached);
+  EXPECT_DOUBLE_EQ(turn.v_B.x(), 0.0);
+  EXPECT_DOUBLE_EQ(turn.w_B.z(), 0.5);
   EXPECT_FALSE(reached);
   // A grasp above crouch_below keeps the nominal stance; lower ones crouch and pitch.
   GraspStance s = AdjustPitch(0.56, 0.35, 0.46, 2.0, 0.3);

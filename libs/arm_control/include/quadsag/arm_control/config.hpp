@@ -98,6 +98,7 @@ struct ArmControlConfig {
   double distance_tolerance = 0.02;  // m
   double workspace_reach = 0.50;     // m, pre-grasp within this of A in xy is in the workspace
   double min_reach = 0.30;           // m, ... and not closer (the base backs up)
+  double max_grasp_bearing = 0.35;   // rad, ... and at most this far to the side of A's x axis
   double crouch_below = 0.35;        // m above the ground: lower grasps get the crouched stance
   double crouch_height = 0.46;       // m, trunk height of the crouched stance
   double pitch_per_metre = 2.0;      // rad/m of grasp height below crouch_below
@@ -176,6 +177,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("distance_tolerance", &distance_tolerance, Bounds{1e-4, 1.0});
   a->VisitOptional("workspace_reach", &workspace_reach, Bounds{0.1, 1.2});
   a->VisitOptional("min_reach", &min_reach, Bounds{0.0, 1.2});
+  a->VisitOptional("max_grasp_bearing", &max_grasp_bearing, Bounds{0.01, 3.2});
   a->VisitOptional("crouch_below", &crouch_below, Bounds{-1.0, 2.0});
   a->VisitOptional("crouch_height", &crouch_height, Bounds{0.2, 1.5});
   a->VisitOptional("height_tolerance", &height_tolerance, Bounds{1e-3, 0.5});

@@ -196,10 +196,11 @@ BaseTwist MoveForwardDistance(double distance, double set_distance, double kp, d
 BaseTwist RotateYawAsEe(double yaw_error, double kp, double max_yaw_rate, double tolerance,
                         bool* reached);
 // BASE_MOVE_FORWARD_GRASP: walk until the pre-grasp is between min_reach and reach of A in the
-// base xy plane (forward when too far, backward when too close: the arm cannot fold onto it).
+// base xy plane (forward when too far, backward when too close: the arm cannot fold onto it),
+// turning until its bearing from A is within max_bearing.
 BaseTwist MoveForwardGrasp(const Eigen::Vector3d& p_A_pregrasp, double min_reach, double reach,
                            double kp, double max_speed, double max_backward_speed, double tolerance,
-                           bool* reached);
+                           double yaw_kp, double max_yaw_rate, double max_bearing, bool* reached);
 
 // BASE_ADJUST_PITCH: the stance that brings a grasp `grasp_height` above the ground within the
 // arm's reach. From the trunk's nominal height the arm cannot reach below about 0.2 m, so a
