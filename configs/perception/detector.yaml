@@ -45,6 +45,7 @@ color:
 tracker:
   gate_px: 60           # nearest-centre association radius per frame
   lost_after_frames: 15 # about 0.5 s at 30 Hz
+  nearer_area_ratio: 3.0  # a box of the class this much larger is a nearer object: track it
 
 depth:
   core_fraction: 0.5    # median over the inner 50 % of the box

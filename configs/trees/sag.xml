@@ -33,15 +33,17 @@
   </BehaviorTree>
 
   <!-- Home posture; wrist circle to one limit, look back left and right; the same on the other
-       side; then yaw the base by pi and repeat. Ends as soon as the target is detected. -->
+       side; then yaw the base by pi and repeat. Ends as soon as the target is detected, but only
+       from the home posture on: what the camera sees on the way there (the horizon, from the
+       start posture) would pick a far object over a near one. -->
   <BehaviorTree ID="Search">
     <Sequence name="Search">
       <SetDetectorTarget name="DetectTarget" class="{target_class}"/>
       <SearchSides first="{first_side}" second="{second_side}"/>
+      <HomePosture/>
       <ReactiveFallback name="UntilDetected">
         <TargetVisible name="TargetDetected" within_msec="{detect_max_age_msec}"/>
         <Sequence name="Sweep">
-          <HomePosture/>
           <Repeat name="Rotations" num_cycles="{max_search_rotations}">
             <Sequence name="SweepAndTurn">
               <WristCircle name="CircleFirst" side="{first_side}"/>

@@ -12,6 +12,7 @@
 #include "graph_harness.hpp"
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/detections_t.hpp"
 #include "quadsag/robot_state_t.hpp"
 #include "quadsag/sag_command_t.hpp"
 #include "quadsag/bus/channels.hpp"
@@ -62,6 +63,17 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
   bus::Subscriber<arm_status_t> arm_status(graph->bus(), bus::channels::kArmStatus, 4);
   bus::Subscriber<sag_command_t> sag_command(graph->bus(), bus::channels::kSagCommand, 4);
   bus::Subscriber<robot_state_t> state(graph->bus(), bus::channels::kRobotState, 4);
+  int64_t last_detection_print = -1000000;
+  bus::Subscriber<detections_t> detections(
+      graph->bus(), bus::channels::kDetections, 4, [&](const detections_t& d) {
+        if (!trace || d.utime - last_detection_print < 1000000) return;
+        last_detection_print = d.utime;
+        std::printf("           detections %.2f target %d:", d.utime * 1e-6, d.target_index);
+        for (const detection_t& x : d.detections)
+          std::printf(" [%s %.2f box %.0f %.0f %.0f %.0f]", x.class_name.c_str(), x.confidence,
+                      x.box[0], x.box[1], x.box[2], x.box[3]);
+        std::printf("\n");
+      });
   double held_since = -1;
   graph->RunUntil(
       [&] {

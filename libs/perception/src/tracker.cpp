@@ -19,11 +19,30 @@ void TargetTracker::Reset() {
   frames_since_seen_ = 0;
 }
 
+namespace {
+double BoxArea(const Detection& d) {
+  return (d.x_max - d.x_min) * (d.y_max - d.y_min);
+}
+}  // namespace
+
 int TargetTracker::MostConfident(const std::vector<Detection>& detections) const {
+  // Confidence saturates (the colour backend's at full_confidence_area_px), so among equally
+  // confident detections the largest box wins: the nearest object of its class, the one to
+  // grasp first when same-class objects stand farther away.
+  constexpr float kSameConfidence = 1e-3f;
   int best = -1;
   for (int i = 0; i < static_cast<int>(detections.size()); ++i) {
-    if (detections[i].class_name != target_class_) continue;
-    if (best < 0 || detections[i].confidence > detections[best].confidence) best = i;
+    const Detection& d = detections[i];
+    if (d.class_name != target_class_) continue;
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const Detection& b = detections[best];
+    if (d.confidence > b.confidence + kSameConfidence ||
+        (std::abs(d.confidence - b.confidence) <= kSameConfidence && BoxArea(d) > BoxArea(b))) {
+      best = i;
+    }
   }
   return best;
 }
@@ -48,6 +67,15 @@ TrackResult TargetTracker::Update(const std::vector<Detection>& detections) {
   int index = -1;
   if (tracking_) {
     index = NearestInGate(detections);
+    // A much larger box of the class elsewhere: a nearer object came into view; start over on it.
+    const int best = MostConfident(detections);
+    if (index >= 0 && best >= 0 && best != index && config_.nearer_area_ratio > 0 &&
+        BoxArea(detections[best]) > config_.nearer_area_ratio * BoxArea(detections[index]) &&
+        detections[best].confidence + 1e-3f >= detections[index].confidence) {
+      tracking_ = false;
+    }
+  }
+  if (tracking_) {
     if (index < 0 && ++frames_since_seen_ >= config_.lost_after_frames) {
       tracking_ = false;
       result.lost_this_frame = true;

@@ -34,6 +34,33 @@ TEST(TargetTrackerTest, StartsOnTheMostConfidentOfTheRequestedClass) {
   EXPECT_EQ(r.frames_since_seen, 0);
 }
 
+TEST(TargetTrackerTest, AmongEquallyConfidentOnesStartsOnTheLargest) {
+  TargetTracker tracker(Config(), "bottle");
+  Detection near = Make("bottle", 300, 150, 1.0f);
+  near.x_min -= 15, near.x_max += 15, near.y_min -= 30, near.y_max += 30;  // nearer: larger box
+  const auto r = tracker.Update({Make("bottle", 100, 100, 1.0f), near});
+  ASSERT_TRUE(r.seen);
+  EXPECT_EQ(r.index, 1);
+}
+
+TEST(TargetTrackerTest, MovesToAMuchLargerBoxOfTheClass) {
+  TargetTracker tracker(Config(), "bottle");
+  const auto first = tracker.Update({Make("bottle", 100, 100, 1.0f)});  // 20x20 px, far away
+  ASSERT_TRUE(first.seen);
+  Detection near = Make("bottle", 300, 200, 1.0f);
+  near.x_min -= 20, near.x_max += 20, near.y_min -= 20, near.y_max += 20;  // 60x60: 9x the area
+  const auto r = tracker.Update({Make("bottle", 102, 100, 1.0f), near});
+  ASSERT_TRUE(r.seen);
+  EXPECT_EQ(r.index, 1);
+  EXPECT_NE(r.track_id, first.track_id);
+  // Only twice as large: the track stays.
+  TargetTracker steady(Config(), "bottle");
+  steady.Update({Make("bottle", 100, 100, 1.0f)});
+  Detection bigger = Make("bottle", 300, 200, 1.0f);
+  bigger.x_min -= 4, bigger.x_max += 4, bigger.y_min -= 4, bigger.y_max += 4;  // 28x28
+  EXPECT_EQ(steady.Update({Make("bottle", 101, 100, 1.0f), bigger}).index, 0);
+}
+
 TEST(TargetTrackerTest, NothingOfTheClassMeansNoTrack) {
   TargetTracker tracker(Config(), "bottle");
   const auto r = tracker.Update({Make("box", 10, 10, 0.99f)});
@@ -109,8 +136,8 @@ TEST(TargetTrackerTest, SwitchingClassStartsANewTrack) {
   EXPECT_EQ(r.track_id, 2);
 }
 
-// Through the colour detector: a second, larger (more confident) red object far away does not
-// steal the track.
+// Through the colour detector: a second red object of about the same size elsewhere does not
+// steal the track; one many times larger (a nearer object of the class) does.
 TEST(TargetTrackerTest, WithTheColourDetectorOnSyntheticFrames) {
   std::string error;
   auto detector = ColorDetector::Create(testing::ProjectConfig().color, &error);
@@ -125,14 +152,23 @@ TEST(TargetTrackerTest, WithTheColourDetectorOnSyntheticFrames) {
 
   cv::Mat frame2 = testing::Background();
   testing::DrawRect(&frame2, 66, 102, 86, 132, testing::kRed);
-  testing::DrawRect(&frame2, 250, 40, 330, 200, testing::kRed);
+  testing::DrawRect(&frame2, 250, 40, 275, 75, testing::kRed);  // about the same size
   ASSERT_TRUE(detector->Detect({frame2.data, frame2.cols, frame2.rows}, &detections, &error));
   ASSERT_EQ(detections.size(), 2u);
   const auto r2 = tracker.Update(detections);
   ASSERT_TRUE(r2.seen);
   EXPECT_EQ(r2.track_id, r1.track_id);
   EXPECT_NEAR(detections[r2.index].x_min, 66, 2);
-  EXPECT_LT(detections[r2.index].confidence, detections[1 - r2.index].confidence);
+
+  cv::Mat frame3 = testing::Background();
+  testing::DrawRect(&frame3, 68, 102, 88, 132, testing::kRed);
+  testing::DrawRect(&frame3, 250, 40, 330, 200, testing::kRed);  // 20 times the area
+  ASSERT_TRUE(detector->Detect({frame3.data, frame3.cols, frame3.rows}, &detections, &error));
+  ASSERT_EQ(detections.size(), 2u);
+  const auto r3 = tracker.Update(detections);
+  ASSERT_TRUE(r3.seen);
+  EXPECT_NE(r3.track_id, r1.track_id);
+  EXPECT_NEAR(detections[r3.index].x_min, 250, 2);
 }
 
 }  // namespace

@@ -86,11 +86,16 @@ struct YoloConfig {
 struct TrackerConfig {
   double gate_px = 60;         // a detection farther than this from the track is another object
   int lost_after_frames = 10;  // frames without a detection in the gate before the track is lost
+  // Another detection of the class with a box this many times larger (and as confident) is a
+  // nearer object: the track moves to it (the nearest object of the class is the one to grasp).
+  // 0 disables the switch.
+  double nearer_area_ratio = 3.0;
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("gate_px", &gate_px, config::Bounds{1, 1e4});
     a->Visit("lost_after_frames", &lost_after_frames, config::Bounds{1, 10000});
+    a->VisitOptional("nearer_area_ratio", &nearer_area_ratio, config::Bounds{0.0, 1e3});
   }
 };
 
