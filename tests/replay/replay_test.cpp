@@ -100,9 +100,14 @@ TEST_P(GoldenTest, UnchangedCodeReplaysBitExactly) {
 INSTANTIATE_TEST_SUITE_P(Nodes, GoldenTest,
                          ::testing::Values("trunk_controller", "arm_controller", "supervisor"));
 
+// In realtime mode the logger and the controller receive the datagrams separately, so a
+// BASE_COMMAND can sit on the other side of a ROBOT_STATE in the log than it did for the process:
+// the replay then differs in the last digits (seen: up to 1.5e-9 N m), not in behaviour.
 TEST_F(ReplayTest, RealtimeLogReplays) {
+  ReplayOptions options;
+  options.tolerances.fields["LEG_COMMAND.tau_ff[*]"] = 1e-6;
   const ReplayResult r =
-      Run(kData + "bottle_ground_realtime_trunk_controller.lcmlog", "trunk_controller");
+      Run(kData + "bottle_ground_realtime_trunk_controller.lcmlog", "trunk_controller", options);
   EXPECT_FALSE(r.report.Diverged()) << FormatReport(r.report, true) << r.report.FirstDivergence();
   EXPECT_GT(r.report.channels.at("LEG_COMMAND").compared, 100);
 }
