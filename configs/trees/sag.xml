@@ -89,14 +89,15 @@
       <RetryUntilSuccessful name="Candidates" num_attempts="{max_grasp_attempts}">
         <Sequence name="Attempt">
           <NextGraspCandidate index="{grasp_index}"/>
-          <ReactiveSequence name="Position">
-            <TargetVisible name="TargetTracked" within_msec="{lost_timeout_msec}"/>
+          <!-- The grasp is in the world frame: placing the base and the wrist for it needs no
+               fresh sighting (the camera may lose a small object while the wrist moves down). -->
+          <Timeout name="PlaceTimeout" msec="20000">
             <Sequence name="PlaceBase">
               <WristAdjustHeight/>
               <MoveForwardGrasp/>
               <AdjustPitch/>
             </Sequence>
-          </ReactiveSequence>
+          </Timeout>
           <!-- A candidate the arm cannot reach in time is given up for the next one. -->
           <Timeout name="ReachTimeout" msec="12000">
             <ReachGrasp/>

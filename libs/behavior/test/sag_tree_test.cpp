@@ -278,7 +278,10 @@ TEST_F(SagTreeTest, LostObjectDuringApproachRestartsSearchOnLastSeenSide) {
   EXPECT_EQ(step_allocations, 0);
 }
 
-TEST_F(SagTreeTest, LostObjectDuringGraspReturnsToSearch) {
+// The grasp is in the world frame: losing sight of the object while the base and wrist are
+// placed for it does not abort the attempt, but a placement that never completes times out
+// (PlaceTimeout, 20 s) and, with every candidate failing so, the robot searches again.
+TEST_F(SagTreeTest, StuckPlacementWithoutSightingReturnsToSearch) {
   Create();
   arm.object_visible = true;
   ASSERT_TRUE(StepUntil([](const SagOutputs& o) {
@@ -287,7 +290,11 @@ TEST_F(SagTreeTest, LostObjectDuringGraspReturnsToSearch) {
   EXPECT_EQ(sup->context().phase, Phase::kGrasp);
   arm.blocked = {Cmd::BASE_MOVE_FORWARD_GRASP << 16};
   arm.object_visible = false;
-  ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kSearch; }, 60));
+  // Still placing after 10 s without a sighting...
+  for (int i = 0; i < 500; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  // ... searching once the attempts have timed out.
+  ASSERT_TRUE(
+      StepUntil([](const SagOutputs& o) { return o.phase == Phase::kSearch; }, 3 * 1000 + 100));
   const SagOutputs& o = StepOnce();
   EXPECT_EQ(o.command.base_units & Cmd::BASE_MOVE_FORWARD_GRASP, 0);
   EXPECT_EQ(detections.target_class, "ball") << "the search looks for the target class again";

@@ -42,7 +42,7 @@ namespace {
 
 constexpr char kUsage[] = R"(usage:
   quadsag_run run SCENARIO.yaml [--seed N] [--realtime] [--log DIR] [--video] [--graph FILE]
-                  [--lcm-url URL] [--wall-timeout S] [--verbose] [--no-isolate]
+                  [--lcm-url URL] [--wall-timeout S] [--progress] [--verbose] [--no-isolate]
   quadsag_run batch FILE[@SEED]... [--jobs N] [--seeds N] [--out DIR] [--csv FILE] [--realtime]
                   [--wall-timeout S]
 
@@ -60,6 +60,7 @@ stops the graph with SIGINT and prints one JSON line:
   --realtime       the simulator paced to the wall clock (default: lockstep)
   --video          afterwards, the log as a video (quadsag_viz video), path in "video"
   --wall-timeout S give up after S s of wall time (default 90 + 6 x the scenario's duration)
+  --progress       a line per behavior-tree phase on stderr while it runs
   --verbose        the launcher's prefixed process output on stderr
 Exit status: 0 grasped, 1 any other result, 2 bad usage or scenario file.
 
@@ -170,6 +171,7 @@ struct RunOptions {
   std::string lcm_url;
   std::optional<double> wall_timeout_s;
   bool verbose = false;
+  bool progress = false;  // a line per phase on stderr while it runs (sag demo)
   bool isolate = true;
 };
 
@@ -197,6 +199,8 @@ RunOptions ParseRun(const std::vector<std::string>& args) {
       o.lcm_url = value();
     else if (a == "--wall-timeout")
       o.wall_timeout_s = ParsePositive(a, value());
+    else if (a == "--progress")
+      o.progress = true;
     else if (a == "--verbose")
       o.verbose = true;
     else if (a == "--no-isolate")
@@ -443,9 +447,24 @@ int Run(const RunOptions& opt) {
   EventsWatcher events(run_dir + "/events.log");
   int launcher_status = 0;
   bool launcher_gone = false;
+  std::string shown_phase;
+  bool shown_aligned = false;
   while (!monitor.finished()) {
     lcm.handleTimeout(100);
     const double now = WallNow();
+    if (opt.progress) {
+      const Outcome& o = monitor.outcome();
+      if (o.last_phase != shown_phase) {
+        shown_phase = o.last_phase;
+        std::fprintf(stderr, "[run] %7.2f s sim  %6.1f s wall  phase %s\n", o.sim_time,
+                     now - wall_start, shown_phase.c_str());
+      }
+      if (o.t_aligned && !shown_aligned) {
+        shown_aligned = true;
+        std::fprintf(stderr, "[run] %7.2f s sim  %6.1f s wall  aligned with the target\n",
+                     *o.t_aligned, now - wall_start);
+      }
+    }
     if (g_interrupted) {
       monitor.Fail("interrupted");
       break;
