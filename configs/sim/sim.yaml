@@ -19,7 +19,7 @@ world:
   watchdog_timeout: 0.05        # s without a fresh command -> that subsystem goes to damping
   leg_damping_kd: 20
   arm_damping_kd: 4
-  gripper_speed: 0.05           # m/s per finger: 100 mm/s closing (a 2F-85 closes at 20-150 mm/s); faster pushes light objects out
+  gripper_speed: 0.15           # m/s per finger (faster than a 2F-85's 150 mm/s closing: slower closing rolls balls away; see the notes)
   gripper_open_force: 60        # N
   fallen_height: 0.25
   fallen_tilt: 1.0
