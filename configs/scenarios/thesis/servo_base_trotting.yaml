@@ -1,12 +1,14 @@
-# Thesis experiment: decoupled visual servoing with the base trotting. Once the bottle is found
-# the base trots towards it (Walk, no alignment first) while joints 5-7 keep it centred. Ends
-# "done" when the end-effector is ee_object_distance (0.60 m) from it.
+# Thesis experiment: decoupled visual servoing with the base trotting in place. The bottle is ahead and
+# to the side; once found, the wrist moves to its servoing position (joints 1, 2, 4) while
+# joints 5-7 centre the bottle in the image and the base holds its pose (ServoStanding /
+# ServoTrotting in configs/trees/experiments/). Ends "done" when centred. Plot the image error
+# with tools/sag plot <run>/bus.lcmlog.
 name: servo_base_trotting
 seed: 1
 duration: 90
 robot: {base: {xyz: [0, 0, 0.60], yaw: 0.0}}
 target: {class: bottle}
-mission: {tree: configs/trees/experiments/walk.xml, expect: done}
+mission: {tree: configs/trees/experiments/servo_trotting.xml, expect: done}
 objects:
   - name: bottle1
     class: bottle
@@ -15,4 +17,4 @@ objects:
     mass: 0.4
     friction: 0.9
     color: [200, 30, 30]
-    pose: {xyz: [2.6, 0.5, 0.11]}
+    pose: {xyz: [1.8, -0.4, 0.11]}

@@ -364,6 +364,16 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
         Bit(Cmd::BASE_MOVE_FORWARD_DISTANCE) | Bit(Cmd::BASE_ROTATE_YAW_AS_EE),
         Bit(Cmd::BASE_MOVE_FORWARD_DISTANCE) << kBaseShift, Completion::kReached, kTrot},
        {InputPort<double>("ee_object_distance", 0.60, "m, end-effector to object in base xy")});
+  // The thesis' decoupled servoing experiments: the wrist at its servoing position and the
+  // camera centring the target, the base standing or trotting in place (BASE_MAINTAIN_POSE).
+  unit("ServoStanding",
+       {Bit(Cmd::ARM_WRIST_POSITION) | kServo, 0,
+        Bit(Cmd::ARM_WRIST_POSITION) | Bit(Cmd::ARM_VISUAL_SERVOING), Completion::kReached},
+       {});
+  unit("ServoTrotting",
+       {Bit(Cmd::ARM_WRIST_POSITION) | kServo, 0,
+        Bit(Cmd::ARM_WRIST_POSITION) | Bit(Cmd::ARM_VISUAL_SERVOING), Completion::kReached, kTrot},
+       {});
   unit("WristAdjustHeight",
        {Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT) | kServo, 0, Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT),
         Completion::kReached, base_command_t::GAIT_STAND, AC::GRIPPER_OPEN, true},
