@@ -167,13 +167,13 @@ Outcome RunPlacement(const Placement& p) {
   auto Trace = [&](const char* stage_name) {
     if (!trace || !status.has_message()) return;
     const arm_status_t& s = status.latest();
-    if (trace && (s.utime % 500000 < 20000 || (s.utime % 100000 < 20000))) {
+    if (s.utime % 100000 < 20000) {
       std::printf(
           "  %6.2f %-13s wrist_B %+.2f %+.2f %+.2f ee_W %+.2f %+.2f %+.2f reached %x "
           "grip %.3f in %d base z %.3f pitch %.3f visible %d\n",
           s.utime * 1e-6, stage_name, s.p_B_wrist[0], s.p_B_wrist[1], s.p_B_wrist[2], s.p_W_ee[0],
           s.p_W_ee[1], s.p_W_ee[2], s.reached, s.gripper_opening, s.object_in_gripper,
-          states.latest().p_WB[2], s.target_visible);
+          states.latest().p_WB[2], Pitch(states.latest()), s.target_visible);
       {
         const sim_truth_t t = graph->Truth();
         if (t.num_objects > 0)
@@ -350,10 +350,10 @@ Outcome RunPlacement(const Placement& p) {
     out.max_lift = std::max(out.max_lift, graph->Truth().target_lift);
     {
       const sim_truth_t t = graph->Truth();
-      const Vector3d p(t.objects[0].p_W[0], t.objects[0].p_W[1], t.objects[0].p_W[2]);
-      DumpView((std::string("grasp_trace_") + st.name + "_side.ppm").c_str(), p,
+      const Vector3d p_W_target(t.objects[0].p_W[0], t.objects[0].p_W[1], t.objects[0].p_W[2]);
+      DumpView((std::string("grasp_trace_") + st.name + "_side.ppm").c_str(), p_W_target,
                Vector3d(0.0, -0.5, 0.15));
-      DumpView((std::string("grasp_trace_") + st.name + "_front.ppm").c_str(), p,
+      DumpView((std::string("grasp_trace_") + st.name + "_front.ppm").c_str(), p_W_target,
                Vector3d(0.5, 0.0, 0.25));
     }
     if (failed) {
