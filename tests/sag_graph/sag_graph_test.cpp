@@ -12,11 +12,11 @@
 #include "graph_harness.hpp"
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/subscriber.hpp"
 #include "quadsag/detections_t.hpp"
 #include "quadsag/robot_state_t.hpp"
 #include "quadsag/sag_command_t.hpp"
-#include "quadsag/bus/channels.hpp"
-#include "quadsag/bus/subscriber.hpp"
 
 namespace quadsag {
 namespace {
@@ -42,24 +42,22 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
   auto graph = testing::GraphHarness::Create(scenario, options, &error);
   EXPECT_NE(graph, nullptr) << error;
   if (!graph) return r;
-  bus::Subscriber<bt_status_t> bt(graph->bus(), bus::channels::kBtStatus, 16,
-                                  [&](const bt_status_t& s) {
-                                    if (trace) {
-                                      for (const bt_transition_t& tr : s.transitions) {
-                                        if (tr.current == 3 || tr.current == 2) {  // FAILURE, SUCCESS
-                                          const auto cut = tr.node_path.rfind("Grasp/");
-                                          std::printf("  %7.2f s  %s %s\n", s.utime * 1e-6,
-                                                      tr.current == 3 ? "FAIL" : "ok  ",
-                                                      tr.node_path.substr(cut == std::string::npos ? 0 : cut).c_str());
-                                        }
-                                      }
-                                    }
-                                    if (s.phase != r.last_phase) {
-                                      std::printf("  %7.2f s  phase %s\n", s.utime * 1e-6,
-                                                  s.phase.c_str());
-                                      r.last_phase = s.phase;
-                                    }
-                                  });
+  bus::Subscriber<bt_status_t> bt(
+      graph->bus(), bus::channels::kBtStatus, 16, [&](const bt_status_t& s) {
+        if (trace) {
+          for (const bt_transition_t& tr : s.transitions) {
+            if (tr.current == 3 || tr.current == 2) {  // FAILURE, SUCCESS
+              const auto cut = tr.node_path.rfind("Grasp/");
+              std::printf("  %7.2f s  %s %s\n", s.utime * 1e-6, tr.current == 3 ? "FAIL" : "ok  ",
+                          tr.node_path.substr(cut == std::string::npos ? 0 : cut).c_str());
+            }
+          }
+        }
+        if (s.phase != r.last_phase) {
+          std::printf("  %7.2f s  phase %s\n", s.utime * 1e-6, s.phase.c_str());
+          r.last_phase = s.phase;
+        }
+      });
   bus::Subscriber<arm_status_t> arm_status(graph->bus(), bus::channels::kArmStatus, 4);
   bus::Subscriber<sag_command_t> sag_command(graph->bus(), bus::channels::kSagCommand, 4);
   bus::Subscriber<robot_state_t> state(graph->bus(), bus::channels::kRobotState, 4);
@@ -82,15 +80,20 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
             arm_status.latest().utime % 500000 < 50000) {
           const arm_status_t& a = arm_status.latest();
           const sag_command_t& c = sag_command.latest();
-          std::printf("           arm %3d base %2d reached %6x ee_W %+.2f %+.2f %+.2f grip %.3f in %d "
-                      "tcp %+.2f %+.2f %+.2f target %+.2f %+.2f %+.2f\n",
-                      a.active_arm_units, a.active_base_units, a.reached, a.p_W_ee[0], a.p_W_ee[1],
-                      a.p_W_ee[2], a.gripper_opening, a.object_in_gripper, c.grasp.p_W_tcp[0],
-                      c.grasp.p_W_tcp[1], c.grasp.p_W_tcp[2], t.objects[0].p_W[0], t.objects[0].p_W[1],
-                      t.objects[0].p_W[2]);
+          std::printf(
+              "           arm %3d base %2d reached %6x ee_W %+.2f %+.2f %+.2f grip %.3f in %d "
+              "tcp %+.2f %+.2f %+.2f target %+.2f %+.2f %+.2f\n",
+              a.active_arm_units, a.active_base_units, a.reached, a.p_W_ee[0], a.p_W_ee[1],
+              a.p_W_ee[2], a.gripper_opening, a.object_in_gripper, c.grasp.p_W_tcp[0],
+              c.grasp.p_W_tcp[1], c.grasp.p_W_tcp[2], t.objects[0].p_W[0], t.objects[0].p_W[1],
+              t.objects[0].p_W[2]);
           const robot_state_t& q = state.latest();
-          std::printf("           q %+.2f %+.2f %+.2f %+.2f %+.2f %+.2f %+.2f tau %+.1f %+.1f %+.1f %+.1f %+.1f %+.1f %+.1f\n", q.arm_q[0], q.arm_q[1], q.arm_q[2],
-                      q.arm_q[3], q.arm_q[4], q.arm_q[5], q.arm_q[6], q.arm_tau[0], q.arm_tau[1], q.arm_tau[2], q.arm_tau[3], q.arm_tau[4], q.arm_tau[5], q.arm_tau[6]);
+          std::printf(
+              "           q %+.2f %+.2f %+.2f %+.2f %+.2f %+.2f %+.2f tau %+.1f %+.1f %+.1f %+.1f "
+              "%+.1f %+.1f %+.1f\n",
+              q.arm_q[0], q.arm_q[1], q.arm_q[2], q.arm_q[3], q.arm_q[4], q.arm_q[5], q.arm_q[6],
+              q.arm_tau[0], q.arm_tau[1], q.arm_tau[2], q.arm_tau[3], q.arm_tau[4], q.arm_tau[5],
+              q.arm_tau[6]);
         }
         r.max_lift = std::max(r.max_lift, t.target_lift);
         r.fell = r.fell || t.robot_fallen;
@@ -101,7 +104,7 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
           r.grasped = true;
           r.t_grasped = held_since;
         }
-        return r.grasped || r.fell || graph->supervisor_finished() && !holding;
+        return r.grasped || r.fell || (graph->supervisor_finished() && !holding);
       },
       timeout_s, 50);
   std::printf("%s: %s at %.1f s of sim time, highest lift %.3f m, last phase %s%s\n",
