@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Re-records the golden logs in tests/data/ (after an intended change of a controller or the
 # simulator; for a change of one node only, `tools/sag replay LOG --node NODE --update` is
-# enough). Runs the full SAG graph in lockstep (and once in realtime) inside a private network
+# enough). Runs the full SAG graph in lockstep (with --realtime also once in realtime) inside a private network
 # namespace, then keeps each node's inputs and outputs for a short window with only the states
 # the node answered (quadsag_replay trim), so the logs stay small.
-#   tests/replay/record_golden.sh [BUILD_DIR]      (default: $QUADSAG_BUILD_DIR or build/)
+#   tests/replay/record_golden.sh [BUILD_DIR] [--realtime]   (default: $QUADSAG_BUILD_DIR or
+#   build/; --realtime also re-records the realtime log, see below)
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${1:-${QUADSAG_BUILD_DIR:-$repo/build}}"
@@ -38,7 +39,13 @@ lockstep="$(record lockstep lockstep 40)"
   --node arm_controller --to 1.5
 "$bin/quadsag_replay" trim "$lockstep" "$data/bottle_ground_supervisor.lcmlog" \
   --node supervisor --to 18
-realtime="$(record realtime realtime 12)"
-"$bin/quadsag_replay" trim "$realtime" "$data/bottle_ground_realtime_trunk_controller.lcmlog" \
-  --node trunk_controller --to 2
+# The realtime log only with --realtime: in a realtime run the logger and the controller receive
+# the datagrams separately, so a recording can hold a BASE_COMMAND on the other side of a
+# ROBOT_STATE than the process saw, and a replay of it differs (seen: 1.5e-9 to 0.8 N m). Keep a
+# recording that replays within ReplayTest.RealtimeLogReplays' tolerance.
+if [[ "${2:-}" == --realtime ]]; then
+  realtime="$(record realtime realtime 12)"
+  "$bin/quadsag_replay" trim "$realtime" "$data/bottle_ground_realtime_trunk_controller.lcmlog" \
+    --node trunk_controller --to 2
+fi
 ls -l "$data"

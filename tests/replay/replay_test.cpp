@@ -102,7 +102,8 @@ INSTANTIATE_TEST_SUITE_P(Nodes, GoldenTest,
 
 // In realtime mode the logger and the controller receive the datagrams separately, so a
 // BASE_COMMAND can sit on the other side of a ROBOT_STATE in the log than it did for the process:
-// the replay then differs in the last digits (seen: up to 1.5e-9 N m), not in behaviour.
+// the replay then differs. For this recording in the last digits (up to 1.5e-9 N m); another
+// recording differed by 0.8 N m, so record_golden.sh keeps this one unless asked (--realtime).
 TEST_F(ReplayTest, RealtimeLogReplays) {
   ReplayOptions options;
   options.tolerances.fields["LEG_COMMAND.tau_ff[*]"] = 1e-6;
