@@ -340,7 +340,8 @@ Outcome RunPlacement(const Placement& p) {
             failed = s.gripper_opening <= 0.004;
             return failed;
           }
-          if (st.lift) {  // as the supervisor's Lift: most of the way up, still holding
+          if (st.lift) {  // most of the way up (12 cm; the lift command stays on for the hold),
+                          // still holding
             if (!s.object_in_gripper) return failed = true;
             if (s.p_W_ee[2] - start_ee_height >= 0.6 * kLiftHeight) return true;
           }

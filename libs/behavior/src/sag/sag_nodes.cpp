@@ -120,7 +120,8 @@ class UnitAction : public StatefulActionNode {
 
   SagContext* ctx_;
   UnitSpec spec_;
-  static constexpr double kLiftFraction = 0.6;  // 12 of the 20 cm: success needs 10
+  // 15 of the 20 cm: once done, the supervisor holds the joints, and the arm sags a little.
+  static constexpr double kLiftFraction = 0.75;
   int64_t start_sequence_ = 0;
   double start_ee_height_ = 0;
   Side side_ = Side::kLeft;
