@@ -30,6 +30,9 @@ record() {
   echo "$work/$name/bus.lcmlog"
 }
 
+# Check the result with `ctest -L replay` before committing: the trim keeps only the last copies
+# of the simulator's repeated first state, and once (2026-12-13) a trunk controller recording
+# then did not replay from its start; keep the previous log of a node whose code did not change.
 lockstep="$(record lockstep lockstep 40)"
 # Windows from the start (a node's state depends on all it saw before): the trunk and arm
 # controllers for the first seconds (standing, search), the supervisor for longer (50 Hz).
