@@ -459,9 +459,9 @@ void ArmController::FillStatus(const robot_state_t& state, const sag_command_t& 
   const bool closing = out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE;
   const bool gripping = closing && state.gripper_opening > config_.object_min_opening;
   const double band = config_.grip_settle_speed * config_.grip_settle_time;
-  if (!closing || prev_gripper_opening_ < 0 ||
-      std::abs(state.gripper_opening - prev_gripper_opening_) > band) {
-    prev_gripper_opening_ = state.gripper_opening;  // the fingers moved: start over here
+  if (!closing || grip_still_opening_ < 0 ||
+      std::abs(state.gripper_opening - grip_still_opening_) > band) {
+    grip_still_opening_ = state.gripper_opening;  // the fingers moved: start over here
     grip_settled_s_ = 0;
   } else {
     grip_settled_s_ += config_.dt;

@@ -128,9 +128,9 @@ class ArmController {
   MaintainPoseGenerator maintain_pose_;
   RotateYawPiGenerator rotate_pi_;
   servoing::WristServo servo_;
-  double prev_gripper_opening_ = -1;  // where the closing fingers last moved
-  double grip_settled_s_ = 0;         // how long the closing fingers have been still
-  bool holding_object_ = false;       // latched once the closing fingers settled on something
+  double grip_still_opening_ = -1;  // where the closing fingers last moved
+  double grip_settled_s_ = 0;       // how long the closing fingers have been still
+  bool holding_object_ = false;     // latched once the closing fingers settled on something
   bool has_good_state_ = false;
   int64_t last_state_utime_ = 0;
   ArmVector q_last_good_ = ArmVector::Zero();
