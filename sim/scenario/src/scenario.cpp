@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "distribution_yaml.hpp"
 #include "quadsag/config/yaml_reader.hpp"
 
 namespace quadsag::scenario {
@@ -302,7 +303,7 @@ class Converter {
       Fail("mission.tree", "must not be empty", node["tree"]);
     out->tree = m.tree;
     out->expect = m.expect.empty() ? (expect_absent ? "not_found" : "grasped") : m.expect;
-    const std::vector<std::string> results = {"grasped",         "not_found", "lost",
+    const std::vector<std::string> results = {"grasped",         "not_found",    "lost",
                                               "approach_failed", "grasp_failed", "fell",
                                               "timeout",         "done"};
     if (std::find(results.begin(), results.end(), out->expect) == results.end())
@@ -513,6 +514,9 @@ class Converter {
 bool LoadFromNode(YAML::Node root, const std::string& file, Scenario* out, std::string* error,
                   std::optional<uint64_t> seed_override) {
   try {
+    // A distribution to draw from (distribution.hpp) instead of a concrete scenario.
+    if (root.IsMap() && root["draw"].IsDefined())
+      return internal::LoadDrawnScenario(root, file, seed_override, out, error);
     // Taken out so that the generic reader does not see it; read by hand below.
     const YAML::Node randomize = root["randomize"];
     if (randomize.IsDefined()) root.remove("randomize");

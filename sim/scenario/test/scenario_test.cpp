@@ -135,6 +135,15 @@ TEST(Scenarios, EveryBadFileGivesItsExactMessage) {
        "objects[0].class: missing required key: a dynamic object needs a class (only static "
        "obstacles may go without) (line 8)"},
       {"color_range", "objects[0].color[0]: 300 is out of range [0, 255] (line 13)"},
+      {"draw_too_wide",
+       "draw.objects.ball.size: too wide for the gripper: the closing width (2 x size.radius up "
+       "to 0.09 m) exceeds the stroke 0.085 m minus the margin 0.005 m (0.08 m) (line 11)"},
+      {"draw_unknown_key",
+       "draw.objects.bottle.colour: unknown key (known keys: color, friction, mass, shape, size) "
+       "(line 14)"},
+      {"draw_with_objects",
+       "duration: unknown key (known keys: detector, draw, gripper, name, seed, stroke_margin) "
+       "(line 9)"},
       {"duplicate_name",
        "objects[1].name: duplicate object name 'bottle1' (also objects[0]) (line 15)"},
       {"expect_absent_present",

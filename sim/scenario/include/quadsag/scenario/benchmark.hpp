@@ -42,8 +42,8 @@ struct Benchmark {
 
 // Loads and validates a benchmark file. false with *error "<file>: <key>: <reason> (line N)".
 bool LoadBenchmark(const std::string& file, Benchmark* out, std::string* error);
-// Same from text; `name` stands for the file in messages and relative paths resolve from the
-// current directory's folder of `name`.
+// Same from text; `name` stands for the file in messages, and the gripper and detector files
+// are looked for from its folder as for a file.
 bool LoadBenchmarkString(const std::string& text, const std::string& name, Benchmark* out,
                          std::string* error);
 

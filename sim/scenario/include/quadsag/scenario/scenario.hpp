@@ -60,6 +60,10 @@
 //     rotated by the base yaw, centred on the base xy, from the ground to kRobotFootprintHeight.
 //
 // Errors read "<file>: <key.path>: <reason>" with " (line N)" when the line is known.
+//
+// Drawn scenarios: a file with a `draw:` block holds a distribution instead of the fields above
+// (keys: name, seed, draw, and optional gripper, detector, stroke_margin; distribution.hpp).
+// Loading it draws one concrete scenario with the seed (seed_override or the file's seed).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
