@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libopencv-dev libpcl-dev libode-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
   iproute2 util-linux procps
+  nftables  # sag run --inject loss:P where the kernel has no sch_netem (tc netem)
 )
 if [[ "${1:-}" == "--with-java" ]]; then
   packages+=(default-jdk-headless liblcm-java)

@@ -12,3 +12,7 @@ set_target_properties(quadsag_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 
 quadsag_add_test(run_support_test SOURCES test/run_monitor_test.cpp test/run_support_test.cpp
   DEPS quadsag_run_support LABELS unit)
+
+# Fault injection (`run --inject`): its own source and test, beside the rest of the support.
+target_sources(quadsag_run_support PRIVATE src/inject.cpp)
+quadsag_add_test(run_inject_test SOURCES test/inject_test.cpp DEPS quadsag_run_support LABELS unit)

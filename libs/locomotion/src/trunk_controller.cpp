@@ -10,6 +10,8 @@ namespace quadsag::locomotion {
 namespace {
 
 constexpr double kGravity = 9.81;
+// m above fall_height a standing-up trunk must reach before a low trunk is a fall again.
+constexpr double kRiseMargin = 0.02;
 constexpr int kJoints = 3 * kLegs;
 
 double WrapAngle(double a) {
@@ -73,6 +75,7 @@ void TrunkController::Reset() {
   references_valid_ = false;
   holding_ = false;
   fallen_ = false;
+  rising_ = false;
   prev_cmd_wz_ = 0;
   v_ref_W_.setZero();
   wz_ref_ = 0;
@@ -160,6 +163,11 @@ void TrunkController::LatchReferences() {
   roll_ref_ = std::clamp(kin_.roll, -config_.limits.max_roll, config_.limits.max_roll);
   pitch_ref_ = std::clamp(kin_.pitch, -config_.limits.max_pitch, config_.limits.max_pitch);
   references_valid_ = true;
+  // Upright but low (sagged in the driver's damping while no controller ran): stand up from
+  // here (the height reference ramps up at height_rate) instead of calling it a fall.
+  const SafetyConfig& safety = config_.safety;
+  rising_ = !fallen_ && height_ref_ < safety.fall_height &&
+            std::abs(kin_.roll) <= safety.fall_tilt && std::abs(kin_.pitch) <= safety.fall_tilt;
 }
 
 void TrunkController::UpdateReferences(const Command& cmd, double dt) {
@@ -315,8 +323,9 @@ leg_command_t TrunkController::Step(const robot_state_t& state, const base_comma
 
   // Falls latch damping.
   const SafetyConfig& safety = config_.safety;
+  if (rising_ && status_.height >= safety.fall_height + kRiseMargin) rising_ = false;
   if (std::abs(kin_.roll) > safety.fall_tilt || std::abs(kin_.pitch) > safety.fall_tilt ||
-      status_.height < safety.fall_height) {
+      (!rising_ && status_.height < safety.fall_height)) {
     fallen_ = true;
   }
   status_.fallen = fallen_;
@@ -337,7 +346,12 @@ leg_command_t TrunkController::Step(const robot_state_t& state, const base_comma
   status_.command_stale = !command_valid || std::abs(state.utime - command.utime) > timeout_us;
   const bool stale = status_.state_stale || status_.command_stale;
   if (stale) ++status_.stale_ticks;
-  const Command cmd = EffectiveCommand(command, stale);
+  Command cmd = EffectiveCommand(command, stale);
+  if (rising_ && cmd.gait == base_command_t::GAIT_TROT) {
+    // Up first: a trot from a sagged trunk has no room to swing the feet.
+    cmd.gait = base_command_t::GAIT_STAND;
+    cmd.vx = cmd.vy = cmd.wz = 0;
+  }
 
   if (cmd.gait == base_command_t::GAIT_DAMP) {
     status_.mode = ControllerMode::kDampCommanded;
@@ -358,6 +372,7 @@ leg_command_t TrunkController::Step(const robot_state_t& state, const base_comma
   } else {
     status_.mode = gait_.trotting() ? ControllerMode::kTrot : ControllerMode::kStand;
   }
+  if (rising_ && !stale) status_.detail = "standing up from a low trunk";
 
   // Contact transitions: lift-off remembers where the swing starts, touch-down anchors the foot.
   std::array<bool, kLegs> stance;

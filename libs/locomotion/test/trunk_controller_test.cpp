@@ -182,5 +182,61 @@ TEST_F(TrunkControllerTest, LowTrunkIsAFall) {
   EXPECT_EQ(controller_.status().mode, ControllerMode::kFallen);
 }
 
+// The home state with every leg's hip and knee folded further until the trunk stands `height`
+// above the feet' ground (as after sagging in the driver's damping).
+robot_state_t FoldedState(const model::RobotModel& model, int64_t utime, double height,
+                          double foot_radius) {
+  robot_state_t s = HomeState(model, utime, height);
+  const model::LegJointVector home = model.home_leg_q();
+  double lo = 1.0, hi = 2.0;
+  for (int it = 0; it < 60; ++it) {  // bisect the fold factor: foot 'height' below the trunk
+    const double k = 0.5 * (lo + hi);
+    model::LegJointVector q = home;
+    for (int leg = 0; leg < 4; ++leg)
+      for (int j = 1; j < 3; ++j) q[3 * leg + j] = k * home[3 * leg + j];
+    const double below = -model.FootPositionsInBase(q)[0].z() + foot_radius;
+    (below > height ? lo : hi) = k;
+    for (int i = 0; i < 12; ++i) s.leg_q[i] = q[i];
+  }
+  return s;
+}
+
+// Started (or restarted) with the trunk upright but sagged below fall_height: it stands up
+// (no fall latched); once above fall_height again, a low trunk is a fall as before.
+TEST_F(TrunkControllerTest, StartingLowAndUprightStandsUpInsteadOfFalling) {
+  const double r = desc_.legs.foot_radius;
+  robot_state_t low = FoldedState(controller_.model(), 0, 0.27, r);
+  const leg_command_t first = controller_.Step(low, Command(base_command_t::GAIT_STAND, 0), 0);
+  EXPECT_NEAR(controller_.status().height, 0.27, 0.01);
+  EXPECT_FALSE(controller_.status().fallen);
+  EXPECT_EQ(controller_.status().mode, ControllerMode::kStand);
+  EXPECT_EQ(std::string(controller_.status().detail), "standing up from a low trunk");
+  ExpectFinite(first);
+  EXPECT_GT(first.kp[0], 0.0);  // controlling, not damping
+  low.utime = 4000;
+  controller_.Step(low, Command(base_command_t::GAIT_STAND, 4000), 4000);
+  EXPECT_FALSE(controller_.status().fallen);
+  // Up (home posture, feet on the same ground): the height check is back.
+  robot_state_t up = State(8000);
+  up.p_WB[2] = low.p_WB[2] + (desc_.trunk.nominal_height - 0.27);
+  controller_.Step(up, Command(base_command_t::GAIT_STAND, 8000), 8000);
+  EXPECT_EQ(std::string(controller_.status().detail), "");
+  EXPECT_FALSE(controller_.status().fallen);
+  low.utime = 12000;
+  ExpectDamping(controller_.Step(low, Command(base_command_t::GAIT_STAND, 12000), 12000));
+  EXPECT_EQ(controller_.status().mode, ControllerMode::kFallen);
+}
+
+TEST_F(TrunkControllerTest, StartingLowAndTiltedIsAFall) {
+  robot_state_t s = FoldedState(controller_.model(), 0, 0.27, desc_.legs.foot_radius);
+  const Eigen::Quaterniond tilted(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()));
+  s.quat_WB[0] = tilted.w();
+  s.quat_WB[1] = tilted.x();
+  s.quat_WB[2] = tilted.y();
+  s.quat_WB[3] = tilted.z();
+  ExpectDamping(controller_.Step(s, Command(base_command_t::GAIT_STAND, 0), 0));
+  EXPECT_TRUE(controller_.status().fallen);
+}
+
 }  // namespace
 }  // namespace quadsag::locomotion::testing

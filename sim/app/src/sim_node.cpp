@@ -175,7 +175,18 @@ struct SimNode::Impl {
       if (p.config.channel == channel) {
         p.answered_utime = std::max(p.answered_utime, utime);
         p.heard = true;
+        Rejoin(&p);
       }
+  }
+  // A dropped participant that answers again (restarted, or resumed after a stall) is waited
+  // for again from its next period, frame or request on.
+  void Rejoin(ParticipantState* p) {
+    if (!p->dropped) return;
+    p->dropped = false;
+    p->consecutive_timeouts = 0;
+    ++counters.lockstep_rejoins;
+    std::fprintf(stderr, "sim: lockstep: %s answers %s again; waiting for it again\n",
+                 p->config.name.c_str(), p->config.channel.c_str());
   }
   void OnGraspRequest(const grasp_request_t& r) { pending_grasp_request = r.request_id; }
   void OnGraspCandidates(const grasp_candidates_t& c) {
@@ -183,6 +194,7 @@ struct SimNode::Impl {
       if (p.config.channel == "GRASP_CANDIDATES") {
         p.answered_request = std::max(p.answered_request, c.request_id);
         p.heard = true;
+        Rejoin(&p);
       }
     if (c.request_id == pending_grasp_request) pending_grasp_request = -1;
   }
@@ -322,7 +334,7 @@ struct SimNode::Impl {
       if (!late) continue;
       if (++p.consecutive_timeouts >= options.lockstep_drop_after) {
         p.dropped = true;
-        p.heard = false;  // waited for again once it is heard from
+        p.heard = false;  // waited for again once it answers again (Rejoin)
         std::fprintf(stderr, "sim: lockstep: %s stopped answering %s; not waiting for it\n",
                      p.config.name.c_str(), p.config.channel.c_str());
       }
@@ -480,6 +492,7 @@ std::unique_ptr<SimNode> SimNode::Create(bus::Bus& bus, const model::RobotDescri
   s.heartbeat.Track(s.state_pub);
   s.heartbeat.Track(s.camera_pub);
   s.heartbeat.TrackCounter("lockstep_timeouts", &s.counters.lockstep_timeouts);
+  s.heartbeat.TrackCounter("lockstep_rejoins", &s.counters.lockstep_rejoins);
   s.heartbeat.TrackCounter("render_errors", &s.counters.render_errors);
   s.heartbeat.TrackCounter("control_errors", &s.counters.control_errors);
   s.heartbeat.TrackCounter("leg_watchdog_trips", &s.world->leg_watchdog_trips_ref());

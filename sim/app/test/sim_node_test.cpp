@@ -101,6 +101,41 @@ TEST(SimNode, LockstepRunsAreIdentical) {
   EXPECT_EQ(a.back().target_name, "bottle1");
 }
 
+// A participant that goes silent (killed, stopped) is dropped after lockstep_drop_after
+// timeouts, and waited for again once it answers again (restarted, resumed).
+TEST(SimNode, LockstepDropsASilentParticipantAndTakesItBackWhenItAnswers) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.participants = {{"arm_controller", "ARM_COMMAND", "period", 1}};
+  o.camera.enabled = false;
+  o.lockstep_start_timeout_s = 0;
+  o.lockstep_timeout_s = 0.001;
+  o.lockstep_drop_after = 3;
+  auto node = SimNode::Create(*bus, Robot(), o, &error);
+  ASSERT_NE(node, nullptr) << error;
+  ASSERT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/empty.yaml",
+                                     std::nullopt, &error))
+      << error;
+  // Answers every state except those in two silent windows of 50 ms.
+  const auto silent = [](int64_t t) {
+    return (t >= 100000 && t < 150000) || (t >= 250000 && t < 300000);
+  };
+  bus::Publisher<arm_command_t> arm(*bus, bus::channels::kArmCommand);
+  bus::Subscriber<robot_state_t> state(*bus, bus::channels::kRobotState, 200,
+                                       [&](const robot_state_t& s) {
+                                         if (silent(s.utime)) return;
+                                         arm_command_t a{};
+                                         a.utime = s.utime;
+                                         arm.Publish(a);
+                                       });
+  node->Run(0.4);
+  // Each window: three timeouts, then the step goes on without it; its next answer brings it
+  // back, so the second window is waited for (and timed out) again.
+  EXPECT_EQ(node->counters().lockstep_timeouts, 6);
+  EXPECT_EQ(node->counters().lockstep_rejoins, 2);
+}
+
 TEST(SimNode, WatchdogPutsTheLegsIntoDampingWhenCommandsStop) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);

@@ -39,6 +39,16 @@ bool ProcessSpec::IsValid(std::string* error) const {
     *error = "command of '" + name + "' must name a program";
     return false;
   }
+  if (heartbeat_timeout_s > 0 && ready != "heartbeat") {
+    *error = "heartbeat_timeout_s of '" + name +
+             "' needs 'ready: heartbeat' (the watchdog reads the heartbeats readiness waits for)";
+    return false;
+  }
+  if (heartbeat_timeout_s > 0 && heartbeat_timeout_s < 0.5) {
+    *error = "heartbeat_timeout_s of '" + name +
+             "' must be 0 (off) or at least 0.5 s (heartbeats come at 2 Hz)";
+    return false;
+  }
   return true;
 }
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/wire.hpp"
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/launcher/backoff.hpp"
 
@@ -110,6 +111,8 @@ struct Proc {
   double restart_at = 0;
   double sigint_time = -1;  // -1: not asked to stop in this incarnation
   bool sigkilled = false;
+  double last_heartbeat = 0;     // wall (monotonic) time of this incarnation's last heartbeat
+  bool watchdog_killed = false;  // this incarnation was killed for a stale heartbeat
   int starts = 0;
   int log_fd = -1;
   std::string color;
@@ -164,6 +167,7 @@ class Runner {
   std::size_t name_width_ = 0;
   double start_time_ = 0;
   bool shutting_down_ = false;
+  int stop_signals_ = 0;  // SIGINT/SIGTERM/SIGHUP received
   bool failed_ = false;
   double last_exit_time_ = 0;  // of a graph process
   std::string child_path_;
@@ -365,6 +369,8 @@ bool Runner::Start(int i) {
   p.wait_since = now;
   p.sigint_time = -1;
   p.sigkilled = false;
+  p.last_heartbeat = now;
+  p.watchdog_killed = false;
   ++p.starts;
   p.state = State::kStarting;
   if (got > 0) {
@@ -395,7 +401,9 @@ void Runner::MarkReady(int i, const std::string& via) {
 
 void Runner::OnHeartbeatData(const lcm_recv_buf_t* rbuf, const char*, void* self) {
   heartbeat_t msg;
-  if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) return;  // not ours to judge: skip
+  // Schema-checked and guarded (quadsag/bus/wire.hpp): a malformed heartbeat is skipped, never
+  // an exception or a huge allocation in the launcher.
+  if (!bus::SafeDecode(rbuf->data, rbuf->data_size, &msg, nullptr)) return;
   static_cast<Runner*>(self)->OnHeartbeat(msg);
 }
 
@@ -403,6 +411,7 @@ void Runner::OnHeartbeat(const heartbeat_t& msg) {
   const auto it = index_.find(msg.process);
   if (it == index_.end()) return;
   Proc& p = procs_[it->second];
+  p.last_heartbeat = NowS();
   if (p.state == State::kStarting && p.spec.ready == "heartbeat")
     MarkReady(it->second, "heartbeat");
 }
@@ -609,6 +618,18 @@ void Runner::Step(double now) {
       failed_ = true;
       BeginShutdown("'" + p.spec.name + "' never became ready");
       return;
+    } else if (p.state == State::kReady && p.local && p.pid > 0 && !p.watchdog_killed &&
+               p.spec.heartbeat_timeout_s > 0 &&
+               now - p.last_heartbeat >= p.spec.heartbeat_timeout_s) {
+      // Stopped or hung: a SIGKILL reaches a stopped process too; the exit is then handled
+      // like a crash (restart policy).
+      Log("'" + p.spec.name + "' sent no HEARTBEAT for " + Seconds(now - p.last_heartbeat) +
+          " (heartbeat_timeout_s " + Seconds(p.spec.heartbeat_timeout_s) + "): SIGKILL");
+      char age[32];
+      std::snprintf(age, sizeof(age), "%.3f", now - p.last_heartbeat);
+      Event("stale", p, "pid=" + std::to_string(p.pid) + " age=" + age);
+      kill(-p.pid, SIGKILL);
+      p.watchdog_killed = true;
     }
     if (shutting_down_) return;
   }
@@ -630,6 +651,8 @@ double Runner::NextDeadline(double now) const {
       next = std::min(next, p.wait_since + p.spec.ready_timeout_s);
     if (p.pid > 0 && p.sigint_time >= 0)
       next = std::min(next, p.sigint_time + graph_.shutdown_grace_s);
+    if (p.state == State::kReady && p.pid > 0 && p.spec.heartbeat_timeout_s > 0)
+      next = std::min(next, p.last_heartbeat + p.spec.heartbeat_timeout_s);
   }
   if (options_.duration_s) next = std::min(next, start_time_ + *options_.duration_s);
   if (shutting_down_ && logger_ >= 0) next = std::min(next, last_exit_time_ + kLoggerSettleS);
@@ -710,8 +733,15 @@ int Runner::Run() {
       signalfd_siginfo info{};
       while (read(signal_fd_, &info, sizeof(info)) == sizeof(info)) {
         if (info.ssi_signo == SIGCHLD) continue;
+        // The first stop request asks for the orderly stop, also when the launcher already
+        // began one itself (a required process failed): only a second request means now, so
+        // a runner stopping a graph that is stopping anyway never costs the log its tail.
+        ++stop_signals_;
         if (!shutting_down_) {
           BeginShutdown(std::string("signal ") + strsignal(static_cast<int>(info.ssi_signo)));
+        } else if (stop_signals_ == 1) {
+          Log(std::string("signal ") + strsignal(static_cast<int>(info.ssi_signo)) +
+              ": already stopping in order");
         } else if (kill_all_deadline < 0) {
           // A second request means now: no more grace.
           Log("second stop request: SIGKILL to everything");

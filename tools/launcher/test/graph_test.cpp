@@ -2,10 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "quadsag/bus/bus.hpp"
-
 #include <string>
 
+#include "quadsag/bus/bus.hpp"
 #include "quadsag/launcher/launcher.hpp"
 
 namespace quadsag::launcher {
@@ -161,6 +160,25 @@ TEST(GraphValidationTest, BadNameAndEmptyCommand) {
   EXPECT_EQ(
       Error(Replace(kGood, "command: [quadsag_heartbeat_node, --name, detector]", "command: []")),
       "g.yaml: processes[2]: command of 'detector' must name a program (line 13)");
+}
+
+TEST(GraphValidationTest, HeartbeatWatchdog) {
+  Graph g;
+  std::string error;
+  ASSERT_TRUE(LoadGraphString(Replace(kGood, "    ready: heartbeat\n",
+                                      "    ready: heartbeat\n    heartbeat_timeout_s: 1.5\n"),
+                              "g.yaml", &g, &error))
+      << error;
+  EXPECT_EQ(g.processes[0].heartbeat_timeout_s, 1.5);
+  EXPECT_EQ(g.processes[1].heartbeat_timeout_s, 0.0);  // default: off
+  EXPECT_EQ(Error(Replace(kGood, "    ready_timeout_s: 2\n",
+                          "    ready_timeout_s: 2\n    heartbeat_timeout_s: 1.5\n")),
+            "g.yaml: processes[2]: heartbeat_timeout_s of 'detector' needs 'ready: heartbeat' "
+            "(the watchdog reads the heartbeats readiness waits for) (line 13)");
+  EXPECT_EQ(Error(Replace(kGood, "    ready: heartbeat\n",
+                          "    ready: heartbeat\n    heartbeat_timeout_s: 0.2\n")),
+            "g.yaml: processes[0]: heartbeat_timeout_s of 'supervisor' must be 0 (off) or at least "
+            "0.5 s (heartbeats come at 2 Hz) (line 4)");
 }
 
 TEST(GraphValidationTest, MissingFile) {

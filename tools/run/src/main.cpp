@@ -32,6 +32,7 @@
 #include "quadsag/launcher/launcher.hpp"
 #include "quadsag/scenario/scenario.hpp"
 #include "quadsag/sim_truth_t.hpp"
+#include "inject.hpp"
 #include "run_monitor.hpp"
 #include "run_support.hpp"
 
@@ -43,6 +44,7 @@ namespace {
 constexpr char kUsage[] = R"(usage:
   quadsag_run run SCENARIO.yaml [--seed N] [--realtime] [--log DIR] [--video] [--graph FILE]
                   [--lcm-url URL] [--wall-timeout S] [--progress] [--verbose] [--no-isolate]
+                  [--inject SPEC]...
   quadsag_run batch FILE[@SEED]... [--jobs N] [--seeds N] [--out DIR] [--csv FILE] [--realtime]
                   [--wall-timeout S]
 
@@ -62,6 +64,10 @@ stops the graph with SIGINT and prints one JSON line:
   --wall-timeout S give up after S s of wall time (default 90 + 6 x the scenario's duration)
   --progress       a line per behavior-tree phase on stderr while it runs
   --verbose        the launcher's prefixed process output on stderr
+  --inject SPEC    a fault, repeatable: kill:PROC@T (SIGKILL at T s of sim time),
+                   stop:PROC@T+D (SIGSTOP at T, SIGCONT D s of wall time later), loss:P (P %
+                   of the datagrams in the run's namespace dropped); the JSON line gets
+                   "injected", "restarts", "restart_count" and "stalls"
 Exit status: 0 grasped, 1 any other result, 2 bad usage or scenario file.
 
 batch: runs each FILE (FILE@SEED for one seed; --seeds N runs a randomised scenario with seeds
@@ -173,6 +179,7 @@ struct RunOptions {
   bool verbose = false;
   bool progress = false;  // a line per phase on stderr while it runs (sag demo)
   bool isolate = true;
+  std::vector<std::string> inject;  // --inject SPEC, as given
 };
 
 RunOptions ParseRun(const std::vector<std::string>& args) {
@@ -205,6 +212,8 @@ RunOptions ParseRun(const std::vector<std::string>& args) {
       o.verbose = true;
     else if (a == "--no-isolate")
       o.isolate = false;
+    else if (a == "--inject")
+      o.inject.push_back(value());
     else if (!a.empty() && a[0] == '-')
       throw UsageError("unknown flag '" + a + "'");
     else if (o.scenario_file.empty())
@@ -216,12 +225,15 @@ RunOptions ParseRun(const std::vector<std::string>& args) {
   return o;
 }
 
-// Watches the launcher's events.log: a process that exits before the run stops it is an error.
+// Watches the launcher's events.log. A process that exits is an error only once the launcher
+// gives up on it (`failed`: restart policy never, or its restarts used up), or when no restart
+// follows its exit; restarts (`backoff`) and heartbeat-watchdog kills (`stale`) are counted, and
+// each process' current pid is kept (fault injection signals it).
 class EventsWatcher {
  public:
   explicit EventsWatcher(std::string file) : file_(std::move(file)) {}
-  // The first unexpected exit or failure since the last call, as a reason; empty when none.
-  std::string Poll(const std::string& run_dir) {
+  // The first unrecoverable exit or failure since the last call, as a reason; empty when none.
+  std::string Poll(const std::string& run_dir, double wall_now) {
     std::ifstream in(file_);
     if (!in) return "";
     in.seekg(static_cast<std::streamoff>(offset_));
@@ -233,23 +245,71 @@ class EventsWatcher {
       std::string stamp, what, name, detail;
       words >> stamp >> what >> name;
       std::getline(words, detail);
-      if (!found.empty() || name == "lcm-logger") continue;
-      if (what == "exit" || what == "failed") {
+      if (const auto b = detail.find_first_not_of(' '); b != std::string::npos)
+        detail = detail.substr(b);
+      if (what == "shutdown") {
+        shutdown_ = true;
+        continue;
+      }
+      if (name == "lcm-logger") continue;
+      if (what == "start") {
+        if (const auto s = detail.find("pid="); s != std::string::npos)
+          pids_[name] = static_cast<pid_t>(std::atoi(detail.c_str() + s + 4));
+      } else if (what == "exit") {
+        pids_[name] = -1;
         std::string how = detail;
         if (const auto s = detail.find("status="); s != std::string::npos)
           how = DescribeStatus(std::atoi(detail.c_str() + s + 7));
-        found = "process '" + name + "' " + (what == "exit" ? "exited (" : "failed (") +
-                (what == "exit" ? how : detail.substr(detail.find_first_not_of(' '))) + ")";
+        pending_[name] = {how, wall_now};
+      } else if (what == "backoff") {
+        ++restarts_[name];
+        pending_.erase(name);
+      } else if (what == "stale") {
+        ++stalls_[name];
+      } else if (what == "failed" && found.empty()) {
+        const auto p = pending_.find(name);
+        const std::string how = p != pending_.end() ? p->second.how : "";
+        const int restarts = restarts_.count(name) ? restarts_.at(name) : 0;
+        if (name == "sim") {
+          found = "the simulator (process 'sim') died (" + (how.empty() ? detail : how) +
+                  "); it is never restarted: the run cannot go on";
+        } else if (!how.empty()) {
+          found = "process '" + name + "' exited (" + how + ") and the launcher gave up on it (" +
+                  std::to_string(restarts) + " restarts before)";
+        } else {
+          found = "process '" + name + "' failed (" + detail + ")";
+        }
         const std::string tail = Tail(run_dir + "/" + name + ".log", 3);
         if (!tail.empty()) found += "; its last output: " + tail;
       }
+      if (what == "failed") pending_.erase(name);
+    }
+    // The launcher writes `backoff` or `failed` right after `exit`: an exit with neither after a
+    // second is a clean exit nothing restarts, which a running mission cannot lose either.
+    for (const auto& [name, p] : pending_) {
+      if (!found.empty() || wall_now - p.wall < 1.0) continue;
+      found = "process '" + name + "' exited (" + p.how + ") and is not restarted";
+      const std::string tail = Tail(run_dir + "/" + name + ".log", 3);
+      if (!tail.empty()) found += "; its last output: " + tail;
     }
     return found;
   }
+  const std::map<std::string, pid_t>& pids() const { return pids_; }
+  const std::map<std::string, int>& restarts() const { return restarts_; }
+  const std::map<std::string, int>& stalls() const { return stalls_; }
+  bool shutdown() const { return shutdown_; }  // the launcher began stopping the graph itself
 
  private:
+  struct Pending {
+    std::string how;
+    double wall;
+  };
   std::string file_;
   std::size_t offset_ = 0;
+  std::map<std::string, pid_t> pids_;
+  std::map<std::string, int> restarts_, stalls_;
+  std::map<std::string, Pending> pending_;
+  bool shutdown_ = false;
 };
 
 struct Listener {
@@ -294,8 +354,20 @@ int Run(const RunOptions& opt) {
   rec.file = opt.scenario_file;
   rec.seed = opt.seed;
   rec.result = "error";
+  std::optional<Injector> injector;
+  std::optional<EventsWatcher> events;
+  // The run's JSON line; with faults injected or processes restarted, what happened to them.
+  auto json = [&]() {
+    const std::string line = ToJson(rec);
+    const bool faults = !opt.inject.empty() || (events && (!events->restarts().empty() ||
+                                                           !events->stalls().empty()));
+    if (!faults) return line;
+    return AddFaultFields(line, injector ? injector->results() : std::vector<InjectionResult>{},
+                          events ? events->restarts() : std::map<std::string, int>{},
+                          events ? events->stalls() : std::map<std::string, int>{});
+  };
   auto emit = [&](int code) {
-    std::printf("%s\n", ToJson(rec).c_str());
+    std::printf("%s\n", json().c_str());
     std::fflush(stdout);
     return code;
   };
@@ -331,6 +403,21 @@ int Run(const RunOptions& opt) {
     rec.reason = error;
     std::fprintf(stderr, "quadsag_run: %s\n", error.c_str());
     return emit(2);
+  }
+  {
+    std::vector<std::string> process_names;
+    for (const auto& p : graph.processes) process_names.push_back(p.name);
+    std::vector<Injection> injections;
+    for (const auto& spec : opt.inject) {
+      Injection inj;
+      if (!ParseInjection(spec, process_names, &inj, &error)) {
+        rec.reason = error;
+        std::fprintf(stderr, "quadsag_run: %s\n", error.c_str());
+        return emit(2);
+      }
+      injections.push_back(inj);
+    }
+    injector.emplace(std::move(injections));
   }
 
   // The run folder: what was run (scenario, graph) next to what happened (log, outputs).
@@ -376,12 +463,33 @@ int Run(const RunOptions& opt) {
                      "quadsag_run: no network namespace (%s); running on this host's loopback "
                      "with ttl=0\n",
                      error.c_str());
+        for (const auto& spec : opt.inject) {
+          if (spec.rfind("loss:", 0) != 0) continue;
+          // Datagram loss is set up on the namespace's own loopback only, never the host's.
+          rec.reason = "--inject " + spec + " needs the run's own network namespace (" + error +
+                       ")";
+          std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+          return emit(1);
+        }
         break;
       case launcher::Isolation::kBroken:
         rec.reason = "network namespace without a working loopback: " + error;
         std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
         return emit(1);
     }
+  }
+  if (!opt.isolate) {
+    for (const auto& spec : opt.inject) {
+      if (spec.rfind("loss:", 0) != 0) continue;
+      rec.reason = "--inject " + spec + " needs the run's own network namespace (not --no-isolate)";
+      std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+      return emit(2);
+    }
+  }
+  if (!injector->SetUpLoss(&error)) {
+    rec.reason = error;
+    std::fprintf(stderr, "quadsag_run: %s\n", error.c_str());
+    return emit(1);
   }
   const std::string url = launcher::WithTtlZero(
       launcher::ResolveLcmUrl(opt.lcm_url, std::getenv("LCM_DEFAULT_URL"), graph.lcm_url));
@@ -444,7 +552,7 @@ int Run(const RunOptions& opt) {
   const double startup_limit_s = 90.0;  // the simulator's ready timeout is 30 s of that
   const double stall_limit_s = 30.0;
   const double wall_limit_s = opt.wall_timeout_s.value_or(90.0 + 6.0 * sc.duration);
-  EventsWatcher events(run_dir + "/events.log");
+  events.emplace(run_dir + "/events.log");
   int launcher_status = 0;
   bool launcher_gone = false;
   std::string shown_phase;
@@ -469,9 +577,13 @@ int Run(const RunOptions& opt) {
       monitor.Fail("interrupted");
       break;
     }
-    if (const std::string why = events.Poll(run_dir); !why.empty()) {
+    if (const std::string why = events->Poll(run_dir, now); !why.empty()) {
       monitor.Fail(why);
       break;
+    }
+    if (injector->any() && listener.last_sim_time >= 0) {
+      for (const std::string& line : injector->Poll(listener.last_sim_time, events->pids(), now))
+        std::fprintf(stderr, "[run] inject %s\n", line.c_str());
     }
     if (waitpid(launcher_pid, &launcher_status, WNOHANG) == launcher_pid) {
       launcher_gone = true;
@@ -505,11 +617,15 @@ int Run(const RunOptions& opt) {
     }
   }
   const double run_end = WallNow();
+  injector->ResumeAll();  // nothing stays stopped, or the launcher's stop would wait on it
 
   // Stop the graph: SIGINT, the launcher stops its processes in reverse dependency order and
-  // the logger last. SIGKILL to its group if it has not finished 20 s later.
+  // the logger last. SIGKILL to its group if it has not finished 20 s later. When the launcher
+  // is stopping already (a required process failed), it is only waited for: one stop, so
+  // lcm-logger always closes its log cleanly.
+  events->Poll(run_dir, WallNow());
   if (!launcher_gone) {
-    kill(launcher_pid, SIGINT);
+    if (!events->shutdown()) kill(launcher_pid, SIGINT);
     const double deadline = WallNow() + 20.0;
     while (waitpid(launcher_pid, &launcher_status, WNOHANG) == 0) {
       if (WallNow() > deadline) {
@@ -549,7 +665,8 @@ int Run(const RunOptions& opt) {
                    Tail(run_dir + "/video.log", 2).c_str(), run_dir.c_str());
     }
   }
-  WriteText(run_dir + "/result.json", ToJson(rec) + "\n");
+  events->Poll(run_dir, WallNow());  // restarts up to the end
+  WriteText(run_dir + "/result.json", json() + "\n");
   std::fprintf(stderr, "quadsag_run: %s: %s: %s\n", sc.name.c_str(), rec.result.c_str(),
                rec.reason.c_str());
   return emit(rec.result == "grasped" ? 0 : 1);

@@ -19,6 +19,9 @@
 //    hold a stand at the height the robot had when the inputs went stale;
 //  - a fall (|roll| or |pitch| > fall_tilt, trunk height above ground < fall_height): damping
 //    (kp = 0, kd = damping_kd, tau_ff = 0), latched until Reset() or the robot clock restarts;
+//    a controller that starts (or restarts: a crashed process, damping ended) with the trunk
+//    upright but below fall_height (the driver's damping let it sag) stands up first: the
+//    height check applies once the trunk is above fall_height again;
 //  - GAIT_DAMP commanded: damping while it is commanded;
 //  - non-finite state: damping for that tick, counted. NaN never leaves Step.
 #include <Eigen/Core>
@@ -128,6 +131,7 @@ class TrunkController {
   bool holding_ = false;
   double hold_height_ = 0;
   bool fallen_ = false;
+  bool rising_ = false;  // started upright below fall_height: standing up, no height check yet
   double prev_cmd_wz_ = 0;
   Eigen::Vector3d p_ref_W_ = Eigen::Vector3d::Zero();  // trunk origin; z unused (height_ref_)
   Eigen::Vector3d v_ref_W_ = Eigen::Vector3d::Zero();

@@ -64,7 +64,8 @@ struct SimNodeOptions {
   double heartbeat_rate_hz = 2;
   double lockstep_timeout_s = 0.5;     // per wait; a timeout is counted and the step goes on
   double lockstep_start_timeout_s = 30;  // wait for every participant's first heartbeat
-  int lockstep_drop_after = 5;         // consecutive timeouts before a participant is not waited for
+  int lockstep_drop_after = 5;         // consecutive timeouts before a participant is not waited
+                                       // for; waited for again once it answers again
   std::vector<LockstepParticipant> participants;
   // Driver faults on purpose, for the conformance check (tools/sag driver-check) to catch.
   int state_decimation = 1;            // publish every Nth state only
@@ -96,6 +97,7 @@ struct SimCounters {
   int64_t frames = 0;
   int64_t lockstep_waits = 0;
   int64_t lockstep_timeouts = 0;
+  int64_t lockstep_rejoins = 0;  // dropped participants that answered again
   int64_t render_errors = 0;
   int64_t control_errors = 0;
   int64_t scenario_loads = 0;

@@ -15,6 +15,7 @@
 //       restart: {policy: on-failure, backoff_s: 0.5, max_backoff_s: 10, max_restarts: 5}
 //       ready: heartbeat                          # heartbeat | started (default started)
 //       ready_timeout_s: 10                       # optional
+//       heartbeat_timeout_s: 1.5                  # optional: SIGKILL when heartbeats stop
 #include <map>
 #include <string>
 #include <vector>
@@ -51,6 +52,10 @@ struct ProcessSpec {
   RestartPolicy restart;
   std::string ready = "started";  // heartbeat | started
   double ready_timeout_s = 10.0;
+  // Heartbeat watchdog: once ready, a process whose last HEARTBEAT is older than this (wall
+  // clock) is stalled (stopped, hung): its group gets SIGKILL and the restart policy decides.
+  // 0: off.
+  double heartbeat_timeout_s = 0.0;
 
   template <class A>
   void Serialize(A* a) {
@@ -63,6 +68,7 @@ struct ProcessSpec {
     a->VisitOptional("restart", &restart);
     a->VisitEnum("ready", &ready, {"heartbeat", "started"}, /*required=*/false);
     a->VisitOptional("ready_timeout_s", &ready_timeout_s, config::Bounds{0.1, 3600.0});
+    a->VisitOptional("heartbeat_timeout_s", &heartbeat_timeout_s, config::Bounds{0.0, 3600.0});
   }
   bool IsValid(std::string* error) const;
 };

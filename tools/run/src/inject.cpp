@@ -1,0 +1,227 @@
+#include "inject.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "run_support.hpp"
+
+namespace quadsag::run {
+namespace {
+
+bool ParseNumber(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (errno != 0 || *end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+// Runs a program (no shell) and returns its exit status, -1 when it could not run.
+int RunQuiet(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    const int null_fd = open("/dev/null", O_WRONLY);
+    if (null_fd >= 0) {
+      dup2(null_fd, STDOUT_FILENO);
+      dup2(null_fd, STDERR_FILENO);
+    }
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+bool ParseInjection(const std::string& spec, const std::vector<std::string>& processes,
+                    Injection* out, std::string* error) {
+  const auto fail = [&](const std::string& why) {
+    *error = "--inject '" + spec + "': " + why;
+    return false;
+  };
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos) return fail("expected kill:PROC@T, stop:PROC@T+D or loss:P");
+  const std::string kind = spec.substr(0, colon);
+  const std::string rest = spec.substr(colon + 1);
+  Injection inj;
+  inj.spec = spec;
+  if (kind == "loss") {
+    inj.kind = Injection::Kind::kLoss;
+    if (!ParseNumber(rest, &inj.percent) || inj.percent <= 0 || inj.percent > 100)
+      return fail("the loss must be a percentage in (0, 100], got '" + rest + "'");
+    *out = inj;
+    return true;
+  }
+  if (kind != "kill" && kind != "stop")
+    return fail("unknown kind '" + kind + "' (kill, stop or loss)");
+  inj.kind = kind == "kill" ? Injection::Kind::kKill : Injection::Kind::kStop;
+  const auto at = rest.find('@');
+  if (at == std::string::npos)
+    return fail(kind == "kill"
+                    ? "expected kill:PROC@T (T in s of sim time)"
+                    : "expected stop:PROC@T+D (T in s of sim time, D in s of wall time)");
+  inj.process = rest.substr(0, at);
+  bool known = false;
+  std::string names;
+  for (const auto& p : processes) {
+    known |= p == inj.process;
+    names += (names.empty() ? "" : ", ") + p;
+  }
+  if (!known) return fail("no process '" + inj.process + "' in the graph (" + names + ")");
+  std::string when = rest.substr(at + 1);
+  if (inj.kind == Injection::Kind::kStop) {
+    const auto plus = when.find('+');
+    if (plus == std::string::npos) return fail("expected stop:PROC@T+D (D: how long, s of wall)");
+    if (!ParseNumber(when.substr(plus + 1), &inj.duration) || inj.duration <= 0 ||
+        inj.duration > 600)
+      return fail("the stop's duration must be in (0, 600] s, got '" + when.substr(plus + 1) + "'");
+    when = when.substr(0, plus);
+  }
+  if (!ParseNumber(when, &inj.t) || inj.t < 0 || inj.t > 1e6)
+    return fail("the time must be a number of s of sim time >= 0, got '" + when + "'");
+  *out = inj;
+  return true;
+}
+
+Injector::Injector(std::vector<Injection> injections) : injections_(std::move(injections)) {
+  for (const auto& i : injections_) {
+    InjectionResult r;
+    r.spec = i.spec;
+    results_.push_back(r);
+  }
+}
+
+bool Injector::SetUpLoss(std::string* error) {
+  for (std::size_t k = 0; k < injections_.size(); ++k) {
+    const Injection& inj = injections_[k];
+    if (inj.kind != Injection::Kind::kLoss) continue;
+    const std::string p = Fixed(inj.percent, 2) + "%";
+    InjectionResult& r = results_[k];
+    r.sim_time = 0;
+    if (RunQuiet({"tc", "qdisc", "add", "dev", "lo", "root", "netem", "loss", p}) == 0) {
+      r.fired = true;
+      r.detail = "tc netem loss " + p + " on lo";
+      continue;
+    }
+    // No sch_netem in this kernel: drop on input, per receiving socket, at random.
+    const int mod = 10000;
+    const int below = static_cast<int>(std::lround(inj.percent * 100.0));
+    const bool ok = RunQuiet({"nft", "add", "table", "inet", "quadsag_loss"}) == 0 &&
+                    RunQuiet({"nft", "add", "chain", "inet", "quadsag_loss", "in",
+                              "{ type filter hook input priority 0; }"}) == 0 &&
+                    RunQuiet({"nft", "add", "rule", "inet", "quadsag_loss", "in", "meta", "l4proto",
+                              "udp", "numgen", "random", "mod", std::to_string(mod), "lt",
+                              std::to_string(below), "drop"}) == 0;
+    if (!ok) {
+      r.detail = "neither tc netem nor nft works in this namespace";
+      *error = "--inject " + inj.spec +
+               ": cannot drop datagrams here (tc qdisc netem failed: no sch_netem in the "
+               "kernel?; nft failed: is nftables installed?)";
+      return false;
+    }
+    r.fired = true;
+    r.detail = "nft input drop " + p + " of UDP datagrams (no sch_netem for tc netem)";
+  }
+  return true;
+}
+
+std::vector<std::string> Injector::Poll(double sim_t, const std::map<std::string, pid_t>& pids,
+                                        double wall_now) {
+  std::vector<std::string> lines;
+  for (auto it = stopped_.begin(); it != stopped_.end();) {
+    if (wall_now < it->resume_wall) {
+      ++it;
+      continue;
+    }
+    const bool ok = kill(-it->pid, SIGCONT) == 0;
+    InjectionResult& r = results_[it->index];
+    r.detail += ok ? "; SIGCONT after " + Fixed(wall_now - it->stop_wall, 2) + " s"
+                   : "; SIGCONT: the process was gone (" + std::string(std::strerror(errno)) + ")";
+    lines.push_back(r.spec + ": " + r.detail);
+    it = stopped_.erase(it);
+  }
+  for (std::size_t k = 0; k < injections_.size(); ++k) {
+    const Injection& inj = injections_[k];
+    InjectionResult& r = results_[k];
+    if (inj.kind == Injection::Kind::kLoss || r.fired || sim_t < inj.t) continue;
+    const auto p = pids.find(inj.process);
+    if (p == pids.end() || p->second <= 0) continue;  // not (yet, again) running: try later
+    r.fired = true;
+    r.sim_time = sim_t;
+    r.pid = p->second;
+    const int sig = inj.kind == Injection::Kind::kKill ? SIGKILL : SIGSTOP;
+    if (kill(-p->second, sig) != 0) {
+      r.detail =
+          std::string(sig == SIGKILL ? "SIGKILL" : "SIGSTOP") + " failed: " + std::strerror(errno);
+    } else {
+      r.detail = sig == SIGKILL ? "SIGKILL" : "SIGSTOP";
+      if (sig == SIGSTOP) stopped_.push_back({k, p->second, wall_now + inj.duration, wall_now});
+    }
+    lines.push_back(r.spec + ": " + r.detail + " to pid " + std::to_string(r.pid) + " at " +
+                    Fixed(sim_t, 3) + " s of sim time");
+  }
+  return lines;
+}
+
+void Injector::ResumeAll() {
+  for (const auto& s : stopped_) {
+    kill(-s.pid, SIGCONT);
+    results_[s.index].detail += "; SIGCONT at the end of the run";
+  }
+  stopped_.clear();
+}
+
+std::string AddFaultFields(const std::string& json, const std::vector<InjectionResult>& injected,
+                           const std::map<std::string, int>& restarts,
+                           const std::map<std::string, int>& stalls) {
+  // Flat string values: the batch reads run lines back as flat JSON objects.
+  const auto close = json.rfind('}');
+  if (close == std::string::npos) return json;
+  std::string text;
+  for (const auto& r : injected) {
+    text += (text.empty() ? "" : "; ") + r.spec + " (" +
+            (r.fired ? r.detail + (r.sim_time > 0 ? " at " + Fixed(r.sim_time, 3) + " s" : "")
+                     : "not fired" + (r.detail.empty() ? "" : ": " + r.detail)) +
+            ")";
+  }
+  const auto list = [](const std::map<std::string, int>& m, int* total) {
+    std::string s;
+    for (const auto& [k, v] : m) {
+      s += (s.empty() ? "" : ",") + k + "=" + std::to_string(v);
+      *total += v;
+    }
+    return s;
+  };
+  int restart_total = 0, stall_total = 0;
+  const std::string r = list(restarts, &restart_total), st = list(stalls, &stall_total);
+  const std::string add = ",\"injected\":\"" + JsonEscape(text) + "\",\"restarts\":\"" +
+                          JsonEscape(r) + "\",\"restart_count\":" + std::to_string(restart_total) +
+                          ",\"stalls\":\"" + JsonEscape(st) + "\"";
+  return json.substr(0, close) + add + json.substr(close);
+}
+
+}  // namespace quadsag::run
