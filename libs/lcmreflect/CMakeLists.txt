@@ -2,7 +2,7 @@
 # from raw message bytes to named fields. No LCM library needed: the log tools use it to read any
 # channel without generated code.
 quadsag_add_library(lcmreflect
-  SOURCES src/parser.cpp src/type_registry.cpp src/decoder.cpp)
+  SOURCES src/parser.cpp src/type_registry.cpp src/decoder.cpp src/wire_check.cpp)
 
 if(BUILD_TESTING)
   # Extra types with every feature of the language, compiled by lcm-gen for the reference hashes.
@@ -23,7 +23,7 @@ if(BUILD_TESTING)
 
   quadsag_add_test(lcmreflect_test
     SOURCES test/parser_test.cpp test/fingerprint_test.cpp test/decoder_test.cpp
-            test/tricky_types_test.cpp
+            test/tricky_types_test.cpp test/wire_check_test.cpp
     DEPS quadsag::lcmreflect quadsag::lcmtypes)
   add_dependencies(lcmreflect_test quadsag_lcmreflect_test_gen)
   target_include_directories(lcmreflect_test SYSTEM PRIVATE ${test_gen_dir})

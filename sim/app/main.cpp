@@ -132,5 +132,6 @@ int main(int argc, char** argv) {
                1e-6 * static_cast<double>(node->world().time_us()),
                static_cast<long long>(c.steps), static_cast<long long>(c.frames),
                static_cast<long long>(c.lockstep_timeouts));
+  if (!node->world().failure().empty()) return 1;  // "sim: physics engine failed: ..."
   return 0;
 }

@@ -9,8 +9,11 @@
 namespace quadsag::bus {
 
 void LoopStats::Record(int64_t tick_utime, double compute_us) {
-  if (ticks_ > 0) {
-    const double period = static_cast<double>(tick_utime - last_tick_utime_);
+  // In double: a stamp of INT64_MAX after 0 must not overflow (issue 17: period_max 9.2e18).
+  const double period = static_cast<double>(tick_utime) - static_cast<double>(last_tick_utime_);
+  if (ticks_ > 0 && (period < 0 || period > kMaxPeriodUs)) {
+    ++discontinuities_;  // the clock restarted or jumped: not a period of this loop
+  } else if (ticks_ > 0) {
     if (periods_ == 0) {
       period_min_us_ = period_max_us_ = period;
     } else {
@@ -49,6 +52,7 @@ LoopStatsSnapshot LoopStats::Snapshot() const {
   s.ticks = ticks_;
   s.overruns = overruns_;
   s.late_ticks = late_ticks_;
+  s.discontinuities = discontinuities_;
   if (periods_ > 0) {
     s.period_mean_us = period_sum_us_ / static_cast<double>(periods_);
     s.period_min_us = period_min_us_;
@@ -62,7 +66,9 @@ LoopStatsSnapshot LoopStats::Snapshot() const {
   return s;
 }
 
-void LoopStats::Reset() { *this = LoopStats(nominal_period_us_, late_factor_); }
+void LoopStats::Reset() {
+  *this = LoopStats(nominal_period_us_, late_factor_);
+}
 
 RobotClockScheduler::RobotClockScheduler(double rate_hz)
     : period_us_(std::max<int64_t>(1, std::llround(1e6 / rate_hz))) {}

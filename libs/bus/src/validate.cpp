@@ -56,10 +56,20 @@ class Check {
     return *this;
   }
   template <class Vec>
-  Check& Size(const char* field, int64_t declared, const Vec& v) {
+  Check& Size(const char* field, int64_t declared, const Vec& v, int64_t max) {
     if (ok_ && (declared < 0 || static_cast<std::size_t>(declared) != v.size()))
-      Fail(field, -1, "= " + std::to_string(declared) + " but the array holds " +
-                          std::to_string(v.size()));
+      Fail(field, -1,
+           "= " + std::to_string(declared) + " but the array holds " + std::to_string(v.size()));
+    if (ok_ && declared > max)
+      Fail(field, -1,
+           "= " + std::to_string(declared) + " exceeds the limit " + std::to_string(max));
+    return *this;
+  }
+  Check& Text(const char* field, const std::string& text) {
+    if (ok_ && text.size() > static_cast<std::size_t>(kMaxStringBytes))
+      Fail(field, -1,
+           "is " + std::to_string(text.size()) + " bytes long, over the limit " +
+               std::to_string(kMaxStringBytes));
     return *this;
   }
   Check& True(bool condition, const char* field, std::string_view what) {
@@ -94,9 +104,9 @@ bool ValidIntrinsics(Check& c, const char* field, const camera_intrinsics_t& k) 
 }
 
 bool ValidGrasp(Check& c, const grasp_t& g) {
-  return c.Finite("grasps.p_W_tcp", g.p_W_tcp, 3)
+  return c.AbsMax("grasps.p_W_tcp", g.p_W_tcp, 3, kMaxWorldCoordinate)
       .UnitQuaternion("grasps.quat_WG", g.quat_WG)
-      .Finite("grasps.p_W_pregrasp", g.p_W_pregrasp, 3)
+      .AbsMax("grasps.p_W_pregrasp", g.p_W_pregrasp, 3, kMaxWorldCoordinate)
       .Range("grasps.width", g.width, 0.0, 1.0)
       .Finite("grasps.score", g.score)
       .ok();
@@ -106,31 +116,38 @@ bool ValidGrasp(Check& c, const grasp_t& g) {
 
 bool Validate(const robot_state_t& m, std::string* why) {
   Check c("robot_state_t", why);
-  c.Finite("p_WB", m.p_WB, 3).UnitQuaternion("quat_WB", m.quat_WB);
+  c.AbsMax("p_WB", m.p_WB, 3, kMaxWorldCoordinate).UnitQuaternion("quat_WB", m.quat_WB);
   c.Finite("v_WB_W", m.v_WB_W, 3).Finite("w_WB_B", m.w_WB_B, 3);
   c.Finite("imu_accel_B", m.imu_accel_B, 3).Finite("imu_gyro_B", m.imu_gyro_B, 3);
   c.Finite("leg_q", m.leg_q, 12).Finite("leg_qd", m.leg_qd, 12).Finite("leg_tau", m.leg_tau, 12);
   c.NonNegative("foot_force", m.foot_force, 4);
   c.Finite("arm_q", m.arm_q, 7).Finite("arm_qd", m.arm_qd, 7).Finite("arm_tau", m.arm_tau, 7);
-  c.Range("gripper_opening", m.gripper_opening, -0.01, 0.2).Finite("gripper_force", m.gripper_force);
+  c.Range("gripper_opening", m.gripper_opening, -0.01, 0.2)
+      .Finite("gripper_force", m.gripper_force);
   c.Enum("leg_mode", m.leg_mode, 0, 2).Enum("arm_mode", m.arm_mode, 0, 2);
   return c.ok();
 }
 
 bool Validate(const leg_command_t& m, std::string* why) {
   Check c("leg_command_t", why);
-  c.Finite("tau_ff", m.tau_ff, 12).Finite("q_des", m.q_des, 12).Finite("qd_des", m.qd_des, 12);
-  c.NonNegative("kp", m.kp, 12).NonNegative("kd", m.kd, 12);
+  c.AbsMax("tau_ff", m.tau_ff, 12, kMaxFeedforwardTorque)
+      .AbsMax("q_des", m.q_des, 12, kMaxJointTarget);
+  c.AbsMax("qd_des", m.qd_des, 12, kMaxJointRate);
+  c.NonNegative("kp", m.kp, 12).AbsMax("kp", m.kp, 12, kMaxJointKp);
+  c.NonNegative("kd", m.kd, 12).AbsMax("kd", m.kd, 12, kMaxJointKd);
   return c.ok();
 }
 
 bool Validate(const arm_command_t& m, std::string* why) {
   Check c("arm_command_t", why);
-  c.Finite("tau_ff", m.tau_ff, 7).Finite("q_des", m.q_des, 7).Finite("qd_des", m.qd_des, 7);
-  c.NonNegative("kp", m.kp, 7).NonNegative("kd", m.kd, 7);
+  c.AbsMax("tau_ff", m.tau_ff, 7, kMaxFeedforwardTorque)
+      .AbsMax("q_des", m.q_des, 7, kMaxJointTarget);
+  c.AbsMax("qd_des", m.qd_des, 7, kMaxJointRate);
+  c.NonNegative("kp", m.kp, 7).AbsMax("kp", m.kp, 7, kMaxJointKp);
+  c.NonNegative("kd", m.kd, 7).AbsMax("kd", m.kd, 7, kMaxJointKd);
   c.Enum("gripper_mode", m.gripper_mode, 0, 3);
   c.Range("gripper_opening", m.gripper_opening, 0.0, 0.2);
-  c.Range("gripper_force", m.gripper_force, 0.0, 1000.0);
+  c.Range("gripper_force", m.gripper_force, 0.0, kMaxGripperForce);
   return c.ok();
 }
 
@@ -149,12 +166,11 @@ bool Validate(const camera_frame_t& m, std::string* why) {
   ValidIntrinsics(c, "color_intrinsics", m.color_intrinsics);
   ValidIntrinsics(c, "depth_intrinsics", m.depth_intrinsics);
   c.Enum("color_encoding", m.color_encoding, 0, 1).Enum("depth_encoding", m.depth_encoding, 0, 0);
-  c.Size("color_size", m.color_size, m.color).Size("depth_size", m.depth_size, m.depth);
+  c.Size("color_size", m.color_size, m.color, int64_t{kMaxImageSide} * kMaxImageSide * 3);
+  c.Size("depth_size", m.depth_size, m.depth, int64_t{kMaxImageSide} * kMaxImageSide * 2);
   if (!c.ok()) return false;
-  const int64_t color_expected =
-      int64_t{m.color_intrinsics.width} * m.color_intrinsics.height * 3;
-  const int64_t depth_expected =
-      int64_t{m.depth_intrinsics.width} * m.depth_intrinsics.height * 2;
+  const int64_t color_expected = int64_t{m.color_intrinsics.width} * m.color_intrinsics.height * 3;
+  const int64_t depth_expected = int64_t{m.depth_intrinsics.width} * m.depth_intrinsics.height * 2;
   c.True(m.color_size == color_expected, "color_size",
          "does not match width * height * 3 of color_intrinsics");
   c.True(m.depth_size == depth_expected, "depth_size",
@@ -168,14 +184,16 @@ bool Validate(const camera_frame_t& m, std::string* why) {
 
 bool Validate(const detections_t& m, std::string* why) {
   Check c("detections_t", why);
-  c.Size("num_detections", m.num_detections, m.detections);
+  c.Size("num_detections", m.num_detections, m.detections, kMaxDetections);
+  c.Text("target_class", m.target_class);
   c.True(m.image_width >= 0 && m.image_width <= kMaxImageSide && m.image_height >= 0 &&
              m.image_height <= kMaxImageSide,
          "image_width", "has an image size outside 0..4096");
   for (const auto& d : m.detections) {
     if (!c.ok()) break;
     c.Finite("detections.box", d.box, 4).Finite("detections.center_px", d.center_px, 2);
-    c.Range("detections.confidence", d.confidence, 0.0, 1.0);
+    c.Range("detections.confidence", d.confidence, 0.0, 1.0)
+        .Text("detections.class_name", d.class_name);
     c.True(d.box[0] <= d.box[2] && d.box[1] <= d.box[3], "detections.box",
            "has x_min > x_max or y_min > y_max");
   }
@@ -190,23 +208,25 @@ bool Validate(const detections_t& m, std::string* why) {
 
 bool Validate(const detector_target_t& m, std::string* why) {
   Check c("detector_target_t", why);
-  c.True(!m.class_name.empty(), "class_name", "is empty");
+  c.True(!m.class_name.empty(), "class_name", "is empty").Text("class_name", m.class_name);
   return c.ok();
 }
 
 bool Validate(const grasp_request_t& m, std::string* why) {
   Check c("grasp_request_t", why);
-  c.True(m.request_id >= 0, "request_id", "is negative");
+  c.True(m.request_id >= 0, "request_id", "is negative").Text("target_class", m.target_class);
   c.True(m.max_grasps >= 0 && m.max_grasps <= 1000, "max_grasps", "is outside 0..1000");
   c.Finite("box", m.box, 4);
-  if (m.use_box) c.True(m.box[0] < m.box[2] && m.box[1] < m.box[3], "box", "is empty");
-  else c.True(!m.target_class.empty(), "target_class", "is empty and use_box is false");
+  if (m.use_box)
+    c.True(m.box[0] < m.box[2] && m.box[1] < m.box[3], "box", "is empty");
+  else
+    c.True(!m.target_class.empty(), "target_class", "is empty and use_box is false");
   return c.ok();
 }
 
 bool Validate(const grasp_candidates_t& m, std::string* why) {
   Check c("grasp_candidates_t", why);
-  c.Size("num_grasps", m.num_grasps, m.grasps);
+  c.Size("num_grasps", m.num_grasps, m.grasps, kMaxGrasps).Text("failure_reason", m.failure_reason);
   for (const auto& g : m.grasps)
     if (!ValidGrasp(c, g)) break;
   c.True(m.success || !m.failure_reason.empty(), "failure_reason",
@@ -223,7 +243,7 @@ bool Validate(const sag_command_t& m, std::string* why) {
   c.Range("ee_object_distance", m.ee_object_distance, 0.0, 5.0);
   if (m.has_grasp) ValidGrasp(c, m.grasp);
   c.Enum("gripper_mode", m.gripper_mode, 0, 3);
-  c.Range("gripper_force", m.gripper_force, 0.0, 1000.0);
+  c.Range("gripper_force", m.gripper_force, 0.0, kMaxGripperForce);
   return c.ok();
 }
 
@@ -239,11 +259,13 @@ bool Validate(const arm_status_t& m, std::string* why) {
 
 bool Validate(const bt_status_t& m, std::string* why) {
   Check c("bt_status_t", why);
-  c.Size("num_transitions", m.num_transitions, m.transitions);
+  c.Size("num_transitions", m.num_transitions, m.transitions, kMaxTransitions);
+  c.Text("tree_id", m.tree_id).Text("phase", m.phase);
   c.Enum("root_status", m.root_status, 0, 4);
   for (const auto& t : m.transitions) {
     if (!c.ok()) break;
     c.Enum("transitions.previous", t.previous, 0, 4).Enum("transitions.current", t.current, 0, 4);
+    c.Text("transitions.node_path", t.node_path);
   }
   return c.ok();
 }
@@ -252,8 +274,11 @@ bool Validate(const heartbeat_t& m, std::string* why) {
   Check c("heartbeat_t", why);
   c.True(!m.process.empty(), "process", "is empty");
   c.Enum("state", m.state, 0, 4);
-  c.Size("num_counters", m.num_counters, m.counter_names);
-  c.Size("num_counters", m.num_counters, m.counter_values);
+  c.Size("num_counters", m.num_counters, m.counter_names, kMaxCounters);
+  c.Size("num_counters", m.num_counters, m.counter_values, kMaxCounters);
+  c.Text("process", m.process).Text("host", m.host).Text("detail", m.detail);
+  for (const auto& name : m.counter_names)
+    if (!c.Text("counter_names", name).ok()) break;
   c.Finite("period_mean_us", m.period_mean_us).Finite("period_max_us", m.period_max_us);
   c.Finite("compute_mean_us", m.compute_mean_us).Finite("compute_p99_us", m.compute_p99_us);
   c.Finite("compute_max_us", m.compute_max_us);
@@ -263,11 +288,14 @@ bool Validate(const heartbeat_t& m, std::string* why) {
 bool Validate(const sim_truth_t& m, std::string* why) {
   Check c("sim_truth_t", why);
   c.Finite("p_WB", m.p_WB, 3).UnitQuaternion("quat_WB", m.quat_WB).Finite("v_WB_W", m.v_WB_W, 3);
-  c.Size("num_objects", m.num_objects, m.objects);
+  c.Size("num_objects", m.num_objects, m.objects, kMaxObjects);
+  c.Text("target_name", m.target_name).Text("scenario", m.scenario);
   for (const auto& o : m.objects) {
     if (!c.ok()) break;
     c.Finite("objects.p_W", o.p_W, 3).UnitQuaternion("objects.quat_W", o.quat_W);
-    c.Finite("objects.v_W", o.v_W, 3);
+    c.Finite("objects.v_W", o.v_W, 3)
+        .Text("objects.name", o.name)
+        .Text("objects.class_name", o.class_name);
   }
   c.Finite("target_lift", m.target_lift);
   return c.ok();
@@ -275,14 +303,14 @@ bool Validate(const sim_truth_t& m, std::string* why) {
 
 bool Validate(const sim_control_t& m, std::string* why) {
   Check c("sim_control_t", why);
-  c.Enum("command", m.command, 0, 6);
-  c.Finite("p_W", m.p_W, 3).Finite("v_W", m.v_W, 3).Finite("w_W", m.w_W, 3);
-  c.Finite("force_W", m.force_W, 3).Range("duration", m.duration, 0.0, 3600.0);
+  c.Enum("command", m.command, 0, 6).Text("scenario_path", m.scenario_path).Text("body", m.body);
+  c.AbsMax("p_W", m.p_W, 3, kMaxWorldCoordinate).AbsMax("v_W", m.v_W, 3, kMaxSimSpeed);
+  c.AbsMax("w_W", m.w_W, 3, kMaxSimSpeed).AbsMax("force_W", m.force_W, 3, kMaxSimForce);
+  c.Range("duration", m.duration, 0.0, 3600.0);
   if (m.command == sim_control_t::SET_OBJECT_POSE) c.UnitQuaternion("quat_W", m.quat_W);
   if (m.command == sim_control_t::LOAD_SCENARIO)
     c.True(!m.scenario_path.empty(), "scenario_path", "is empty");
-  if (m.command >= sim_control_t::SET_OBJECT_POSE)
-    c.True(!m.body.empty(), "body", "is empty");
+  if (m.command >= sim_control_t::SET_OBJECT_POSE) c.True(!m.body.empty(), "body", "is empty");
   return c.ok();
 }
 

@@ -63,7 +63,8 @@ TEST(Validate, CameraFrame) {
   auto m = samples::CameraFrame(424, 240);
   m.depth_size -= 2;
   m.depth.resize(m.depth_size);
-  EXPECT_EQ(Why(m), "camera_frame_t.depth_size does not match width * height * 2 of depth_intrinsics");
+  EXPECT_EQ(Why(m),
+            "camera_frame_t.depth_size does not match width * height * 2 of depth_intrinsics");
   m = samples::CameraFrame(424, 240);
   m.color_intrinsics.fx = 0;
   EXPECT_EQ(Why(m), "camera_frame_t.color_intrinsics has a non-positive focal length");
@@ -113,6 +114,73 @@ TEST(Validate, HeartbeatCounterArraysMustAgree) {
   auto h = samples::Heartbeat();
   h.counter_values.pop_back();
   EXPECT_EQ(Why(h), "heartbeat_t.num_counters = 2 but the array holds 1");
+}
+
+// Issue 17: gains and torques of 1e300, or a force or pose of 1e300, were accepted and reached
+// the physics engine. Each commanded quantity has a contract bound (sim/DRIVER_CONTRACT.md).
+TEST(Validate, CommandsHaveContractBounds) {
+  auto leg = samples::LegCommand();
+  leg.kp[3] = 1e300;
+  EXPECT_EQ(Why(leg), "leg_command_t.kp[3] = 1e+300 exceeds 5000");
+  leg = samples::LegCommand();
+  leg.kd[0] = 501;
+  EXPECT_EQ(Why(leg), "leg_command_t.kd[0] = 501 exceeds 500");
+  leg = samples::LegCommand();
+  leg.tau_ff[11] = -1e300;
+  EXPECT_EQ(Why(leg), "leg_command_t.tau_ff[11] = -1e+300 exceeds 1000");
+  leg = samples::LegCommand();
+  leg.q_des[5] = 2e3;
+  EXPECT_EQ(Why(leg), "leg_command_t.q_des[5] = 2000 exceeds 1000");
+  leg = samples::LegCommand();
+  leg.qd_des[5] = std::nan("");
+  EXPECT_EQ(Why(leg), "leg_command_t.qd_des[5] is not finite");
+
+  auto arm = samples::ArmCommand();
+  arm.kp[6] = 1e300;
+  EXPECT_EQ(Why(arm), "arm_command_t.kp[6] = 1e+300 exceeds 5000");
+  arm = samples::ArmCommand();
+  arm.tau_ff[0] = 1e300;
+  EXPECT_EQ(Why(arm), "arm_command_t.tau_ff[0] = 1e+300 exceeds 1000");
+  arm = samples::ArmCommand();
+  arm.gripper_force = 1e300;
+  EXPECT_EQ(Why(arm), "arm_command_t.gripper_force = 1e+300 is outside [0, 1000]");
+
+  auto sag = samples::SagCommand();
+  sag.has_grasp = true;
+  sag.grasp = samples::Grasp();
+  sag.grasp.p_W_tcp[2] = 1e300;
+  EXPECT_EQ(Why(sag), "sag_command_t.grasps.p_W_tcp[2] = 1e+300 exceeds 1000");
+
+  auto sim = samples::SimControl();
+  sim.force_W[1] = 1e300;
+  EXPECT_EQ(Why(sim), "sim_control_t.force_W[1] = 1e+300 exceeds 10000");
+  sim = samples::SimControl();
+  sim.command = sim_control_t::SET_OBJECT_POSE;
+  sim.p_W[0] = 1e300;
+  EXPECT_EQ(Why(sim), "sim_control_t.p_W[0] = 1e+300 exceeds 1000");
+  sim = samples::SimControl();
+  sim.command = sim_control_t::SET_OBJECT_VELOCITY;
+  sim.w_W[2] = -1e9;
+  EXPECT_EQ(Why(sim), "sim_control_t.w_W[2] = -1e+09 exceeds 100");
+
+  auto state = samples::RobotState();
+  state.p_WB[2] = 1e300;
+  EXPECT_EQ(Why(state), "robot_state_t.p_WB[2] = 1e+300 exceeds 1000");
+  // What the controllers send stays inside (their largest gains are 400 and 200).
+  leg = samples::LegCommand();
+  for (double& k : leg.kp) k = 400;
+  std::string why;
+  EXPECT_TRUE(Validate(leg, &why)) << why;
+}
+
+TEST(Validate, ArraysAndStringsHaveSizeLimits) {
+  auto d = samples::Detections();
+  d.detections.resize(kMaxDetections + 1, d.detections[0]);
+  d.num_detections = kMaxDetections + 1;
+  EXPECT_EQ(Why(d), "detections_t.num_detections = 1025 exceeds the limit 1024");
+  auto t = samples::DetectorTarget();
+  t.class_name = std::string(kMaxStringBytes + 1, 'a');
+  EXPECT_EQ(Why(t), "detector_target_t.class_name is 4097 bytes long, over the limit 4096");
 }
 
 }  // namespace

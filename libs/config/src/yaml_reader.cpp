@@ -1,6 +1,9 @@
 #include "quadsag/config/yaml_reader.hpp"
 
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace quadsag::config {
@@ -75,8 +78,9 @@ double YamlReader::ReadNumber(const YAML::Node& n, const std::string& path,
   if (used == 0 || used != s.size()) Fail(path, "expected a number, got " + Describe(n), n);
   if (!std::isfinite(v)) Fail(path, "expected a finite number, got " + Describe(n), n);
   if (b && (v < b->lo || v > b->hi))
-    Fail(path, FormatNumber(v) + " is out of range [" + FormatNumber(b->lo) + ", " +
-                   FormatNumber(b->hi) + "]",
+    Fail(path,
+         FormatNumber(v) + " is out of range [" + FormatNumber(b->lo) + ", " + FormatNumber(b->hi) +
+             "]",
          n);
   return v;
 }
@@ -94,8 +98,9 @@ int64_t YamlReader::ReadInteger(const YAML::Node& n, const std::string& path,
   }
   if (used == 0 || used != s.size()) Fail(path, "expected an integer, got " + Describe(n), n);
   if (b && (static_cast<double>(v) < b->lo || static_cast<double>(v) > b->hi))
-    Fail(path, std::to_string(v) + " is out of range [" + FormatNumber(b->lo) + ", " +
-                   FormatNumber(b->hi) + "]",
+    Fail(path,
+         std::to_string(v) + " is out of range [" + FormatNumber(b->lo) + ", " +
+             FormatNumber(b->hi) + "]",
          n);
   return v;
 }
@@ -116,14 +121,62 @@ std::string YamlReader::ReadString(const YAML::Node& n, const std::string& path)
 
 void YamlReader::ExpectSequence(const YAML::Node& n, const std::string& path, int size,
                                 const char* of) const {
-  if (!n.IsSequence()) Fail(path, std::string("expected a sequence of ") + of + ", got " + Describe(n), n);
+  if (!n.IsSequence())
+    Fail(path, std::string("expected a sequence of ") + of + ", got " + Describe(n), n);
   if (size >= 0 && static_cast<int>(n.size()) != size)
-    Fail(path,
-         "expected " + std::to_string(size) + " elements, got " + std::to_string(n.size()), n);
+    Fail(path, "expected " + std::to_string(size) + " elements, got " + std::to_string(n.size()),
+         n);
 }
+
+namespace {
+
+std::string TooLarge(const std::string& name, std::uintmax_t bytes) {
+  return name + ": " + std::to_string(bytes) + " bytes, over the limit of " +
+         std::to_string(kMaxYamlFileBytes) + " bytes (16 MB) for a YAML file";
+}
+
+// The first duplicate key of any mapping in the tree, depth first. `budget` bounds the nodes
+// visited: aliases are shared in the tree, but a walk expands them (a "billion laughs" file).
+bool FindDuplicateKey(const YAML::Node& n, const std::string& name, int depth, int64_t* budget,
+                      std::string* error) {
+  if (depth > 256 || --*budget < 0) {
+    if (error)
+      *error = name + ": " +
+               (depth > 256 ? "nested more than 256 levels deep"
+                            : "more than 4194304 nodes once its aliases are expanded");
+    return true;
+  }
+  if (!n.IsMap() && !n.IsSequence()) return false;
+  if (n.IsSequence()) {
+    for (const auto& child : n)
+      if (FindDuplicateKey(child, name, depth + 1, budget, error)) return true;
+    return false;
+  }
+  std::map<std::string, int> first_line;
+  for (const auto& kv : n) {
+    if (kv.first.IsScalar()) {
+      const auto [it, inserted] = first_line.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+      if (!inserted) {
+        if (error)
+          *error = name + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
+                   std::to_string(kv.first.Mark().column + 1) + ": duplicate key '" +
+                   kv.first.Scalar() + "' (first at line " + std::to_string(it->second) + ")";
+        return true;
+      }
+    }
+    if (FindDuplicateKey(kv.second, name, depth + 1, budget, error)) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 bool ParseYamlString(const std::string& text, const std::string& name, YAML::Node* node,
                      std::string* error) {
+  if (text.size() > kMaxYamlFileBytes) {
+    if (error) *error = TooLarge(name, text.size());
+    return false;
+  }
   try {
     *node = YAML::Load(text);
   } catch (const YAML::Exception& e) {
@@ -136,6 +189,8 @@ bool ParseYamlString(const std::string& text, const std::string& name, YAML::Nod
     if (error) *error = name + ": expected a mapping at the top level";
     return false;
   }
+  int64_t budget = int64_t{1} << 22;
+  if (FindDuplicateKey(*node, name, 0, &budget, error)) return false;
   return true;
 }
 
@@ -145,9 +200,23 @@ bool ParseYamlFile(const std::string& file, YAML::Node* node, std::string* error
     if (error) *error = file + ": cannot open file";
     return false;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseYamlString(ss.str(), file, node, error);
+  // Refused before reading: the size from the file system (a regular file), else while reading.
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxYamlFileBytes) {
+    if (error) *error = TooLarge(file, size);
+    return false;
+  }
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxYamlFileBytes) {
+      if (error) *error = TooLarge(file, text.size()) + " (read so far)";
+      return false;
+    }
+  }
+  return ParseYamlString(text, file, node, error);
 }
 
 }  // namespace quadsag::config

@@ -1,6 +1,9 @@
 #include "quadsag/config/yaml_reader.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
 
 namespace quadsag::config {
 namespace {
@@ -163,6 +166,56 @@ TEST(YamlReader, SyntaxErrorsAndMissingFiles) {
   EXPECT_FALSE(LoadYamlFile("/nonexistent/ctrl.yaml", &c, &error));
   EXPECT_EQ(error, "/nonexistent/ctrl.yaml: cannot open file");
   EXPECT_EQ(Error("- 1\n- 2\n"), "ctrl.yaml: expected a mapping at the top level");
+}
+
+// Issue 17: duplicate keys were accepted (yaml-cpp keeps the first), and a 100 MB file cost
+// about 16 GB and minutes before its error.
+TEST(YamlReader, DuplicateKeysAreAnError) {
+  EXPECT_EQ(Error("name: a\nrate_hz: 5\nname: b\n"),
+            "ctrl.yaml:3:1: duplicate key 'name' (first at line 1)");
+  EXPECT_EQ(Error("name: a\ngains:\n  kp: 1\n  kd: 0.5\n  kp: 2\n"),
+            "ctrl.yaml:5:3: duplicate key 'kp' (first at line 3)");
+  EXPECT_EQ(Error("name: a\nper_leg: {lf: {kp: 1, kd: 1}, lf: {kp: 2, kd: 1}}\n"),
+            "ctrl.yaml:2:31: duplicate key 'lf' (first at line 2)");
+  YAML::Node node;
+  std::string error;
+  EXPECT_FALSE(ParseYamlString("a:\n  - {x: 1, x: 2}\n", "list.yaml", &node, &error));
+  EXPECT_EQ(error, "list.yaml:2:12: duplicate key 'x' (first at line 2)");
+}
+
+TEST(YamlReader, FilesOverTheSizeLimitAreRefusedAtOnce) {
+  char path[] = "/tmp/quadsag-config-test-XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(ftruncate(fd, off_t{100} << 20), 0);  // 100 MB, sparse: nothing to read
+  close(fd);
+  Controller c;
+  std::string error;
+  EXPECT_FALSE(LoadYamlFile(path, &c, &error));
+  EXPECT_EQ(error, std::string(path) +
+                       ": 104857600 bytes, over the limit of 16777216 bytes (16 MB) for a YAML "
+                       "file");
+  unlink(path);
+  YAML::Node node;
+  EXPECT_FALSE(ParseYamlString(std::string(kMaxYamlFileBytes + 1, '#'), "big.yaml", &node, &error));
+  EXPECT_EQ(error,
+            "big.yaml: 16777217 bytes, over the limit of 16777216 bytes (16 MB) for a YAML "
+            "file");
+}
+
+TEST(YamlReader, AliasBombsAreRefused) {
+  std::string text = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i)
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [*a" + std::to_string(i - 1) +
+            ", *a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+            std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+            std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+            std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+            std::to_string(i - 1) + "]\n";
+  YAML::Node node;
+  std::string error;
+  EXPECT_FALSE(ParseYamlString(text, "bomb.yaml", &node, &error));
+  EXPECT_EQ(error, "bomb.yaml: more than 4194304 nodes once its aliases are expanded");
 }
 
 }  // namespace

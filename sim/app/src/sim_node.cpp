@@ -397,6 +397,12 @@ struct SimNode::Impl {
     if (!paused) {
       world->Step();
       ++counters.steps;
+      if (!world->failure().empty() && !stop) {  // an ODE error: the physics state is gone
+        std::fprintf(stderr, "sim: physics engine failed: %s\n", world->failure().c_str());
+        heartbeat.SetState(heartbeat_t::FAULT, "physics engine failed: " + world->failure());
+        heartbeat.Update(world->time_us());
+        stop = true;
+      }
     }
     loop_stats.Record(world->time_us(), timer.ElapsedUs());
   }
@@ -485,6 +491,15 @@ std::unique_ptr<SimNode> SimNode::Create(bus::Bus& bus, const model::RobotDescri
       [self](const grasp_candidates_t& c) { self->OnGraspCandidates(c); });
   s.heartbeat_sub = std::make_unique<bus::Subscriber<heartbeat_t>>(
       bus, bus::channels::kHeartbeat, 200, [self](const heartbeat_t& h) { self->OnHeartbeat(h); });
+
+  // Answers are stamped with a state this simulator published: never ahead of its time, at most
+  // the clock tolerance behind. Issue 17: one LEG_COMMAND stamped INT64_MAX stopped lockstep
+  // waiting for the trunk for good. Refused stamps are counted as rejected.
+  const auto sim_now = [self] { return self->world->time_us(); };
+  s.leg_sub->RejectStampsOutside(sim_now, bus::kDefaultClockToleranceUs, 0);
+  s.arm_sub->RejectStampsOutside(sim_now, bus::kDefaultClockToleranceUs, 0);
+  s.sag_sub->RejectStampsOutside(sim_now, bus::kDefaultClockToleranceUs, 0);
+  s.det_sub->RejectStampsOutside(sim_now, bus::kDefaultClockToleranceUs, 0);
 
   s.heartbeat.Track(*s.leg_sub);
   s.heartbeat.Track(*s.arm_sub);

@@ -2,6 +2,10 @@
 
 #include <ode/ode.h>
 
+#include <cstdarg>
+#include <cstdio>
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -83,9 +87,68 @@ void SetBodyPose(dBodyID b, const Isometry3d& X) {
   dBodySetAngularVel(b, 0, 0, 0);
 }
 
+// ODE reports errors through handlers and aborts the process when they return: an assertion
+// inside a step (a non-finite force, a degenerate pose) killed the simulator with no reason
+// given. Errors and internal errors become an OdeError exception instead, which World::Step
+// catches and keeps as failure(); messages (warnings) go to stderr.
+class OdeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string FormatOde(const char* what, int num, const char* msg, va_list ap) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, msg, ap);
+  return std::string(what) + " " + std::to_string(num) + ": " + text;
+}
+[[noreturn]] void OdeErrorHandler(int num, const char* msg, va_list ap) {
+  throw OdeError(FormatOde("ODE error", num, msg, ap));
+}
+[[noreturn]] void OdeDebugHandler(int num, const char* msg, va_list ap) {
+  throw OdeError(FormatOde("ODE internal error", num, msg, ap));
+}
+void OdeMessageHandler(int num, const char* msg, va_list ap) {
+  std::fprintf(stderr, "sim: %s\n", FormatOde("ODE message", num, msg, ap).c_str());
+}
+
 void OdeInitOnce() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetErrorHandler(&OdeErrorHandler);
+    dSetDebugHandler(&OdeDebugHandler);
+    dSetMessageHandler(&OdeMessageHandler);
+  });
+}
+
+// Inputs that reach ODE: finite and within the contract bounds (sim/DRIVER_CONTRACT.md).
+constexpr double kMaxCoordinate = 1000.0;  // m
+constexpr double kMaxSpeed = 100.0;        // m/s, rad/s
+constexpr double kMaxForce = 10000.0;      // N
+bool Bounded(const Vector3d& v, double max) {
+  return v.allFinite() && v.cwiseAbs().maxCoeff() <= max;
+}
+std::string Text(const Vector3d& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v.x(), v.y(), v.z());
+  return buf;
+}
+bool CheckPose(const Isometry3d& X, const std::string& what, std::string* error) {
+  const Eigen::Matrix3d R = X.linear();
+  const bool rotation = R.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity())
+                                                 .cwiseAbs()
+                                                 .maxCoeff() < 1e-3;
+  if (!Bounded(X.translation(), kMaxCoordinate)) {
+    if (error)
+      *error = what + ": position " + Text(X.translation()) + " is not finite or beyond " +
+               std::to_string(static_cast<int>(kMaxCoordinate)) + " m";
+    return false;
+  }
+  if (!rotation) {
+    if (error) *error = what + ": orientation is not a finite rotation";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -570,6 +633,24 @@ void World::SetRobotConfiguration(const Isometry3d& X_WB, const LegJointVector& 
 
 bool World::Load(const SceneSpec& scene, std::string* error) {
   Impl& w = *impl_;
+  // Nothing absurd reaches ODE: a scenario pose of 1e300 aborted the simulator in a step.
+  if (!CheckPose(scene.X_WB, "scenario '" + scene.name + "': robot start pose", error))
+    return false;
+  for (const ObjectSpec& o : scene.objects) {
+    const std::string what = "scenario '" + scene.name + "': object '" + o.name + "'";
+    if (!CheckPose(o.X_WO, what, error)) return false;
+    if (!o.size.allFinite() || o.size.maxCoeff() > kMaxCoordinate || !std::isfinite(o.mass) ||
+        o.mass < 0 || o.mass > 1e6 || !std::isfinite(o.friction) || o.friction < 0) {
+      if (error) *error = what + ": size, mass or friction is not finite or out of range";
+      return false;
+    }
+    for (const auto& m : o.motion)
+      if (!Bounded(m.v_W, kMaxSpeed) || !std::isfinite(m.t) || !std::isfinite(m.duration)) {
+        if (error) *error = what + ": motion is not finite or faster than 100 m/s";
+        return false;
+      }
+  }
+  failure_.clear();
   // Remove the previous objects.
   for (auto& o : w.objects) {
     dGeomDestroy(o.geom);
@@ -676,6 +757,15 @@ void ApplyJointLaw(Actuator& a, double tau_ff, double q_des, double qd_des, doub
 }  // namespace
 
 void World::Step() {
+  if (!failure_.empty()) return;  // the physics state is unusable after an ODE error
+  try {
+    StepPhysics();
+  } catch (const OdeError& e) {
+    failure_ = std::string(e.what()) + " (at " + std::to_string(time_us_) + " us)";
+  }
+}
+
+void World::StepPhysics() {
   Impl& w = *impl_;
   const int64_t timeout_us = std::llround(options_.watchdog_timeout * 1e6);
 
@@ -882,6 +972,7 @@ void World::GetTruth(sim_truth_t* t) const {
 }
 
 bool World::SetObjectPose(const std::string& name, const Isometry3d& X_WO, std::string* error) {
+  if (!CheckPose(X_WO, "object '" + name + "'", error)) return false;
   for (auto& o : impl_->objects) {
     if (o.spec.name != name) continue;
     if (o.body) {
@@ -902,6 +993,12 @@ bool World::SetObjectPose(const std::string& name, const Isometry3d& X_WO, std::
 
 bool World::SetObjectVelocity(const std::string& name, const Vector3d& v_W, const Vector3d& w_W,
                               std::string* error) {
+  if (!Bounded(v_W, kMaxSpeed) || !Bounded(w_W, kMaxSpeed)) {
+    if (error)
+      *error = "object '" + name + "': velocity " + Text(v_W) + ", " + Text(w_W) +
+               " is not finite or beyond 100 m/s, rad/s";
+    return false;
+  }
   for (auto& o : impl_->objects) {
     if (o.spec.name != name) continue;
     if (!o.body) {
@@ -918,6 +1015,12 @@ bool World::SetObjectVelocity(const std::string& name, const Vector3d& v_W, cons
 
 bool World::ApplyForce(const std::string& body, const Vector3d& f_W, double duration,
                        std::string* error) {
+  if (!Bounded(f_W, kMaxForce) || !std::isfinite(duration) || duration < 0 || duration > 3600) {
+    if (error)
+      *error = "force " + Text(f_W) + " N for " + std::to_string(duration) +
+               " s on '" + body + "': not finite, beyond 10000 N per axis, or outside 0..3600 s";
+    return false;
+  }
   auto it = impl_->named_bodies.find(body);
   if (it == impl_->named_bodies.end()) {
     if (error) *error = "no body named '" + body + "'";

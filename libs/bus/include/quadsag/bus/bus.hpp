@@ -2,10 +2,11 @@
 // The LCM bus behind a small interface: processes open one Bus, create typed Publishers and
 // Subscribers on it, and pump it from their main loop. Unit tests use "memq://", log replay feeds
 // decoded messages straight into the same step functions.
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
 
-#include <lcm/lcm-cpp.hpp>
+#include "quadsag/bus/clock.hpp"
 
 namespace quadsag::bus {
 
@@ -17,8 +18,7 @@ inline constexpr const char* kDefaultLcmUrl =
 
 // The URL a process should use: `explicit_url` (command line) if non-empty, else the
 // LCM_DEFAULT_URL environment variable, else `config_url`, else kDefaultLcmUrl.
-std::string ResolveLcmUrl(const std::string& explicit_url = "",
-                          const std::string& config_url = "");
+std::string ResolveLcmUrl(const std::string& explicit_url = "", const std::string& config_url = "");
 
 class Bus {
  public:
@@ -38,11 +38,15 @@ class Bus {
 
   const std::string& url() const { return url_; }
   lcm::LCM& lcm() { return lcm_; }
+  // The robot clock of this process, kept from ROBOT_STATE and CAMERA (quadsag/bus/clock.hpp).
+  RobotClock& clock() { return clock_; }
+  const RobotClock& clock() const { return clock_; }
 
  private:
   explicit Bus(const std::string& url) : lcm_(url), url_(url) {}
   lcm::LCM lcm_;
   std::string url_;
+  RobotClock clock_;
 };
 
 }  // namespace quadsag::bus

@@ -10,14 +10,15 @@ namespace quadsag::bus {
 
 struct LoopStatsSnapshot {
   int64_t ticks = 0;
-  int64_t overruns = 0;       // compute time longer than the nominal period
-  int64_t late_ticks = 0;     // period longer than late_factor * nominal (missed deadlines)
+  int64_t overruns = 0;    // compute time longer than the nominal period
+  int64_t late_ticks = 0;  // period longer than late_factor * nominal (missed deadlines)
   double period_mean_us = 0;
   double period_min_us = 0;
   double period_max_us = 0;
   double compute_mean_us = 0;
   double compute_p99_us = 0;  // from a 1-us-bin histogram up to 20 ms, saturating
   double compute_max_us = 0;
+  int64_t discontinuities = 0;  // ticks whose clock went backwards or jumped beyond a minute
 };
 
 class LoopStats {
@@ -34,6 +35,7 @@ class LoopStats {
 
  private:
   static constexpr int kHistogramBins = 20000;
+  static constexpr double kMaxPeriodUs = 60e6;
   double Percentile(double p) const;
 
   double nominal_period_us_;
@@ -42,6 +44,7 @@ class LoopStats {
   int64_t periods_ = 0;
   int64_t overruns_ = 0;
   int64_t late_ticks_ = 0;
+  int64_t discontinuities_ = 0;
   int64_t last_tick_utime_ = 0;
   double period_sum_us_ = 0;
   double period_min_us_ = 0;
@@ -53,8 +56,9 @@ class LoopStats {
 
 // Decides on message time when a loop of `rate_hz` is due: call Due(utime) for every ROBOT_STATE;
 // it returns true at the first message and then once per period, on multiples of the period
-// (a 250 Hz loop ticks at utime 0, 4000, 8000, ... us). Time running backwards (a simulator reset, a log that
-// starts over) restarts the schedule. Missed periods are skipped, not caught up, and counted.
+// (a 250 Hz loop ticks at utime 0, 4000, 8000, ... us). Time running backwards (a simulator reset,
+// a log that starts over) restarts the schedule. Missed periods are skipped, not caught up, and
+// counted.
 class RobotClockScheduler {
  public:
   explicit RobotClockScheduler(double rate_hz);

@@ -1,14 +1,17 @@
 #pragma once
-// Typed subscriber: decodes into a message it owns (no allocation for fixed-size types), runs the
-// message type's validation hook, counts rejects and decode errors, and keeps the latest valid
-// message with its receive time. An optional callback sees every valid message in order.
+// Typed subscriber: checks each datagram against the schema (quadsag/bus/wire.hpp), decodes it
+// into a message it owns (no allocation for fixed-size types), runs the message type's
+// validation hook, counts rejects and decode errors, and keeps the latest valid message with its
+// receive time. An optional callback sees every valid message in order.
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <type_traits>
 
 #include "quadsag/bus/bus.hpp"
 #include "quadsag/bus/counters.hpp"
 #include "quadsag/bus/validate.hpp"
+#include "quadsag/bus/wire.hpp"
 
 namespace quadsag::bus {
 
@@ -20,8 +23,9 @@ class Subscriber final : public CountedChannel {
 
   // `queue_capacity`: messages LCM may buffer for this subscriber between two Handle() calls;
   // LCM drops the newest beyond it (its default of 30 is too small for 1 kHz state).
-  Subscriber(Bus& bus, std::string channel, int queue_capacity = 200, Callback callback = {},
-             Validator validator = [](const Msg& m, std::string* why) { return Validate(m, why); })
+  Subscriber(
+      Bus& bus, std::string channel, int queue_capacity = 200, Callback callback = {},
+      Validator validator = [](const Msg& m, std::string* why) { return Validate(m, why); })
       : bus_(bus),
         channel_(std::move(channel)),
         callback_(std::move(callback)),
@@ -60,6 +64,15 @@ class Subscriber final : public CountedChannel {
     return fresh;
   }
 
+  // Rejects (and counts) messages stamped more than `behind_us` before or `ahead_us` after
+  // now(): for inputs that answer a clock this process owns (the simulator's commands answer
+  // the states it published, so none may be ahead of its time).
+  void RejectStampsOutside(std::function<int64_t()> now, int64_t behind_us, int64_t ahead_us) {
+    stamp_now_ = std::move(now);
+    stamp_behind_us_ = behind_us;
+    stamp_ahead_us_ = ahead_us;
+  }
+
   const std::string& channel() const override { return channel_; }
   const ChannelCounters& counters() const override { return counters_; }
   const std::string& last_error() const override { return last_error_; }
@@ -70,13 +83,26 @@ class Subscriber final : public CountedChannel {
     self->OnRaw(rbuf, channel);
   }
   void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
-    if (scratch_.decode(rbuf->data, 0, rbuf->data_size) < 0) {
+    // Checked against the schema before the generated decoder allocates anything; a malformed
+    // datagram (negative length, huge count, truncated, wrong type) is a counted drop.
+    if (!SafeDecode(rbuf->data, rbuf->data_size, &scratch_, &last_error_)) {
       ++counters_.decode_errors;
-      last_error_ = "cannot decode " + std::to_string(rbuf->data_size) + " bytes as " +
-                    Msg::getTypeName();
       return;
     }
     if (validator_ != nullptr && !validator_(scratch_, &last_error_)) {
+      ++counters_.rejected;
+      return;
+    }
+    // The driver's stamps keep the process's robot clock: one that jumps is refused, never
+    // moves the clock, and never reaches a controller, scheduler or loop statistic.
+    if constexpr (std::is_same_v<Msg, robot_state_t> || std::is_same_v<Msg, camera_frame_t>) {
+      if (!bus_.clock().Offer(scratch_.utime, &last_error_)) {
+        last_error_ = std::string(Msg::getTypeName()) + ": " + last_error_;
+        ++counters_.rejected;
+        return;
+      }
+    }
+    if (stamp_now_ && !StampInWindow(scratch_.utime)) {
       ++counters_.rejected;
       return;
     }
@@ -86,6 +112,24 @@ class Subscriber final : public CountedChannel {
     latest_receive_utime_ = rbuf->recv_utime;
     ++counters_.messages;
     if (callback_) callback_(latest_);
+  }
+
+  bool StampInWindow(int64_t utime) {
+    const int64_t now = stamp_now_();
+    // In unsigned arithmetic: any int64 stamp, INT64_MAX included, compares without overflow.
+    const uint64_t ahead =
+        utime > now ? static_cast<uint64_t>(utime) - static_cast<uint64_t>(now) : 0;
+    const uint64_t behind =
+        utime < now ? static_cast<uint64_t>(now) - static_cast<uint64_t>(utime) : 0;
+    if (ahead <= static_cast<uint64_t>(stamp_ahead_us_) &&
+        behind <= static_cast<uint64_t>(stamp_behind_us_))
+      return true;
+    last_error_ = std::string(Msg::getTypeName()) + ": utime " + std::to_string(utime) + " is " +
+                  std::to_string(ahead > 0 ? ahead : behind) + " us " +
+                  (ahead > 0 ? "ahead of" : "behind") + " the clock (" + std::to_string(now) +
+                  "), outside the window of -" + std::to_string(stamp_behind_us_) + "/+" +
+                  std::to_string(stamp_ahead_us_) + " us";
+    return false;
   }
 
   Bus& bus_;
@@ -100,6 +144,9 @@ class Subscriber final : public CountedChannel {
   uint64_t taken_ = 0;
   ChannelCounters counters_;
   std::string last_error_;
+  std::function<int64_t()> stamp_now_;
+  int64_t stamp_behind_us_ = 0;
+  int64_t stamp_ahead_us_ = 0;
 };
 
 }  // namespace quadsag::bus

@@ -18,6 +18,9 @@
 // Every key is required unless the field is a std::optional or is visited with VisitOptional
 // (which keeps the default). Unknown keys are errors. Errors read
 //   "<file>: <key.path>: <what was expected>" (the line number is appended when known).
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -29,9 +32,6 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <Eigen/Core>
-#include <yaml-cpp/yaml.h>
 
 namespace quadsag::config {
 
@@ -110,8 +110,7 @@ class YamlReader {
   int64_t ReadInteger(const YAML::Node& n, const std::string& path, std::optional<Bounds> b) const;
   bool ReadBool(const YAML::Node& n, const std::string& path) const;
   std::string ReadString(const YAML::Node& n, const std::string& path) const;
-  void ExpectSequence(const YAML::Node& n, const std::string& path, int size,
-                      const char* of) const;
+  void ExpectSequence(const YAML::Node& n, const std::string& path, int size, const char* of) const;
 
   YAML::Node node_;
   std::string file_;
@@ -120,7 +119,9 @@ class YamlReader {
 };
 
 template <class T>
-concept Serializable = requires(T t, YamlReader* a) { t.Serialize(a); };
+concept Serializable = requires(T t, YamlReader* a) {
+  t.Serialize(a);
+};
 
 namespace internal {
 template <class T>
@@ -142,15 +143,19 @@ struct IsStdOptional<std::optional<T>> : std::true_type {};
 template <class T>
 struct IsFixedEigen : std::false_type {};
 template <class S, int R, int C, int O, int MR, int MC>
-struct IsFixedEigen<Eigen::Matrix<S, R, C, O, MR, MC>>
-    : std::bool_constant<(R > 0 && C > 0)> {};
+struct IsFixedEigen<Eigen::Matrix<S, R, C, O, MR, MC>> : std::bool_constant<(R > 0 && C > 0)> {};
 template <class T>
 const char* NameOf() {
-  if constexpr (std::is_same_v<T, bool>) return "a boolean";
-  else if constexpr (std::is_integral_v<T>) return "an integer";
-  else if constexpr (std::is_floating_point_v<T>) return "a number";
-  else if constexpr (std::is_same_v<T, std::string>) return "a string";
-  else return "a mapping";
+  if constexpr (std::is_same_v<T, bool>)
+    return "a boolean";
+  else if constexpr (std::is_integral_v<T>)
+    return "an integer";
+  else if constexpr (std::is_floating_point_v<T>)
+    return "a number";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "a string";
+  else
+    return "a mapping";
 }
 }  // namespace internal
 
@@ -220,7 +225,13 @@ bool LoadYamlFile(const std::string& file, T* out, std::string* error);
 template <class T>
 bool LoadYamlString(const std::string& text, const std::string& name, T* out, std::string* error);
 
-// Parses a file or string into a node, with the file name and line in the error.
+// YAML files (configs, scenarios, graphs, robot descriptions) larger than this are refused at
+// once, before they are read: a 100 MB file cost about 16 GB of memory and minutes in yaml-cpp.
+inline constexpr std::size_t kMaxYamlFileBytes = std::size_t{16} << 20;
+
+// Parses a file or string into a node, with the file name and line in the error. Refuses text
+// over kMaxYamlFileBytes and a mapping with the same key twice (yaml-cpp would keep the first
+// silently): "<file>:<line>:<column>: duplicate key 'kp' (first at line N)".
 bool ParseYamlFile(const std::string& file, YAML::Node* node, std::string* error);
 bool ParseYamlString(const std::string& text, const std::string& name, YAML::Node* node,
                      std::string* error);

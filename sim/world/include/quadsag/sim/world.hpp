@@ -116,8 +116,10 @@ class World {
   // Driver contract. Commands are stamped with the current sim time for the watchdog.
   void SetLegCommand(const leg_command_t& cmd);
   void SetArmCommand(const arm_command_t& cmd);
-  // One physics step of options().step, with the low-level law evaluated first.
+  // One physics step of options().step, with the low-level law evaluated first. An ODE error
+  // inside the step ends the simulation: failure() says why, later steps do nothing.
   void Step();
+  const std::string& failure() const { return failure_; }
   void GetRobotState(robot_state_t* state) const;
 
   // Evaluation and scenario control.
@@ -159,6 +161,9 @@ class World {
   bool arm_damping_ = true;
   int64_t leg_watchdog_trips_ = 0;
   int64_t arm_watchdog_trips_ = 0;
+  std::string failure_;  // set by an ODE error in Step()
+
+  void StepPhysics();
 };
 
 template <class A>

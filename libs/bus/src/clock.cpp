@@ -1,0 +1,64 @@
+#include "quadsag/bus/clock.hpp"
+
+namespace quadsag::bus {
+namespace {
+
+constexpr int kConsistentToJump = 3;
+
+// |a - b| without overflow (a and b may be anything, INT64_MAX included).
+uint64_t Distance(int64_t a, int64_t b) {
+  return a >= b ? static_cast<uint64_t>(a) - static_cast<uint64_t>(b)
+                : static_cast<uint64_t>(b) - static_cast<uint64_t>(a);
+}
+
+}  // namespace
+
+bool RobotClock::Near(int64_t a, int64_t b) const {
+  return Distance(a, b) <= static_cast<uint64_t>(tolerance_us_);
+}
+
+void RobotClock::Explain(int64_t utime, std::string* why) const {
+  if (why == nullptr) return;
+  const bool ahead = utime > now_us_;
+  *why = "utime " + std::to_string(utime) + " is " + std::to_string(Distance(utime, now_us_)) +
+         " us " + (ahead ? "ahead of" : "behind") + " the robot clock (" + std::to_string(now_us_) +
+         "), beyond the tolerance of " + std::to_string(tolerance_us_) + " us";
+}
+
+bool RobotClock::Offer(int64_t utime, std::string* why) {
+  if (!established_ || Near(utime, now_us_)) {
+    established_ = true;
+    now_us_ = utime;
+    candidate_count_ = 0;
+    return true;
+  }
+  if (utime >= 0 && utime <= tolerance_us_) {  // the driver restarted its clock at zero
+    now_us_ = utime;
+    candidate_count_ = 0;
+    ++restarts_;
+    return true;
+  }
+  if (candidate_count_ > 0 && utime >= candidate_us_ && Near(utime, candidate_us_)) {
+    ++candidate_count_;
+  } else {
+    candidate_count_ = 1;
+  }
+  candidate_us_ = utime;
+  if (candidate_count_ >= kConsistentToJump) {
+    now_us_ = utime;
+    candidate_count_ = 0;
+    ++jumps_;
+    return true;
+  }
+  ++rejected_;
+  Explain(utime, why);
+  return false;
+}
+
+bool RobotClock::Check(int64_t utime, std::string* why) const {
+  if (!established_ || Near(utime, now_us_)) return true;
+  Explain(utime, why);
+  return false;
+}
+
+}  // namespace quadsag::bus
