@@ -26,13 +26,15 @@
 #include <string>
 #include <vector>
 
+#include "batch_runner.hpp"
+#include "benchmark_batch.hpp"
+#include "inject.hpp"
 #include "quadsag/bt_status_t.hpp"
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/launcher/graph.hpp"
 #include "quadsag/launcher/launcher.hpp"
 #include "quadsag/scenario/scenario.hpp"
 #include "quadsag/sim_truth_t.hpp"
-#include "inject.hpp"
 #include "run_monitor.hpp"
 #include "run_support.hpp"
 
@@ -47,6 +49,9 @@ constexpr char kUsage[] = R"(usage:
                   [--inject SPEC]...
   quadsag_run batch FILE[@SEED]... [--jobs N] [--seeds N] [--out DIR] [--csv FILE] [--realtime]
                   [--wall-timeout S]
+  quadsag_run batch --benchmark FILE --count N [--seed S] [--jobs J] [--out DIR]
+                  [--keep all|failed|none] [--shard K/N] [--no-clips]
+  quadsag_run batch --merge DIR... [--out DIR]
 
 run: starts the graph (default configs/graphs/sim.yaml, lockstep) in a private network
 namespace on the scenario, lets the supervisor work until the target is lifted and held
@@ -75,6 +80,8 @@ batch: runs each FILE (FILE@SEED for one seed; --seeds N runs a randomised scena
 rate, the median time of each phase and the results by count; the runs as CSV in --csv
 (default <out>/batch.csv) and JSON lines in <out>/batch.jsonl. Exit status 0 when every run got
 its scenario's expected result (mission.expect, default grasped), else 1.
+
+batch --benchmark / --merge: a benchmark batch and its report; see `quadsag_run batch --help`.
 )";
 
 std::atomic<bool> g_interrupted{false};
@@ -767,94 +774,23 @@ int Batch(BatchOptions opt) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  const std::string self = SelfDir() + "/quadsag_run";
-  std::vector<RunRecord> records(runs.size());
-  std::map<pid_t, std::size_t> running;
-  std::vector<int> slot_of(runs.size(), 0);
-  std::vector<bool> slot_busy(opt.jobs, false);
-  std::size_t next = 0, done = 0;
-  while (done < runs.size()) {
-    while (!g_interrupted && next < runs.size() && static_cast<int>(running.size()) < opt.jobs) {
-      const std::size_t i = next++;
-      int slot = 0;
-      while (slot_busy[slot]) ++slot;
-      slot_busy[slot] = true;
-      slot_of[i] = slot;
-      char name[32];
-      std::snprintf(name, sizeof(name), "%03zu-", i + 1);
-      const std::string stem = fs::path(runs[i].file).stem().string();
-      const std::string dir =
-          out_dir + "/" + name + stem + (runs[i].seed ? "-s" + std::to_string(*runs[i].seed) : "");
-      fs::create_directories(dir, ec);
-      // A port per slot: where no namespace can be made, parallel runs still get their own bus.
-      const std::string url =
-          "udpm://239.255.76.67:" + std::to_string(7700 + slot) + "?ttl=0&recv_buf_size=4194304";
-      std::vector<std::string> args = {self, "run", runs[i].file, "--log", dir, "--lcm-url", url};
-      if (runs[i].seed) args.insert(args.end(), {"--seed", std::to_string(*runs[i].seed)});
-      if (opt.realtime) args.push_back("--realtime");
-      if (opt.wall_timeout_s) {
-        args.insert(args.end(), {"--wall-timeout", std::to_string(*opt.wall_timeout_s)});
-      }
-      const pid_t pid = fork();
-      if (pid == 0) {
-        const int out = open((dir + "/run.json").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int err = open((dir + "/run.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (out >= 0) dup2(out, STDOUT_FILENO);
-        if (err >= 0) dup2(err, STDERR_FILENO);
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
-      }
-      if (pid < 0) {
-        records[i].scenario = stem;
-        records[i].result = "error";
-        records[i].reason = std::string("fork: ") + std::strerror(errno);
-        slot_busy[slot] = false;
-        ++done;
-        continue;
-      }
-      records[i].file = runs[i].file;
-      records[i].log = dir;  // replaced by the run's own line
-      running[pid] = i;
-    }
-    if (running.empty()) break;  // interrupted with nothing left running
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) {
-        for (const auto& [p, i] : running) kill(p, SIGINT);  // each run stops its graph
-        continue;
-      }
-      break;
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const std::size_t i = it->second;
-    running.erase(it);
-    slot_busy[slot_of[i]] = false;
-    ++done;
-    const std::string dir = records[i].log;
-    std::ifstream in(dir + "/run.json");
-    std::string line, last;
-    while (std::getline(in, line))
-      if (!line.empty()) last = line;
-    RunRecord r;
-    if (!FromJson(last, &r)) {
-      r.scenario = fs::path(runs[i].file).stem().string();
-      r.file = runs[i].file;
-      r.seed = runs[i].seed;
-      r.result = "error";
-      r.reason = "the run printed no result (" + DescribeStatus(status) +
-                 "): " + Tail(dir + "/run.err", 2);
-    }
-    records[i] = r;
-    std::fprintf(stderr, "[%zu/%zu] %s%s: %s (%.0f s wall) %s\n", done, runs.size(),
-                 r.scenario.c_str(), r.seed ? ("@" + std::to_string(*r.seed)).c_str() : "",
-                 r.result.c_str(), r.wall_time, r.reason.c_str());
+  std::vector<RunJob> jobs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%03zu-", i + 1);
+    const std::string stem = fs::path(runs[i].file).stem().string();
+    jobs.push_back(
+        {runs[i].file, runs[i].seed,
+         out_dir + "/" + name + stem + (runs[i].seed ? "-s" + std::to_string(*runs[i].seed) : ""),
+         stem});
   }
-  records.resize(std::min(records.size(), next));
+  RunnerOptions ro;
+  ro.self = SelfDir() + "/quadsag_run";
+  ro.jobs = opt.jobs;
+  ro.realtime = opt.realtime;
+  ro.wall_timeout_s = opt.wall_timeout_s;
+  ro.interrupted = &g_interrupted;
+  std::vector<RunRecord> records = RunJobs(jobs, ro, nullptr);
   const std::string table = BatchTable(records, WallNow() - wall_start);
   std::printf("%s", table.c_str());
   std::string jsonl;
@@ -888,9 +824,15 @@ int main(int argc, char** argv) {
     for (const auto& a : args)
       if (a == "-h" || a == "--help") {
         std::fputs(kUsage, stdout);
+        if (cmd == "batch") std::fputs(kBenchmarkUsage, stdout);
         return 0;
       }
     if (cmd == "run") return Run(ParseRun(args));
+    if (cmd == "batch" && IsBenchmarkBatch(args)) {
+      std::string line = "quadsag_run batch";
+      for (const auto& a : args) line += " " + a;
+      return BenchmarkBatchMain(args, {SelfDir(), RepoRoot(), line});
+    }
     if (cmd == "batch") return Batch(ParseBatch(args));
     throw UsageError("unknown command '" + cmd + "' (run or batch)");
   } catch (const UsageError& e) {

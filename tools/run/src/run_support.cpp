@@ -141,9 +141,11 @@ std::string ToJson(const RunRecord& r) {
   return j + "}";
 }
 
-bool FromJson(const std::string& line, RunRecord* r) {
+bool ParseFlatJson(const std::string& line,
+                   std::map<std::string, std::optional<std::string>>* out) {
   // Flat objects only: "key": string | number | true | false | null.
-  std::map<std::string, std::optional<std::string>> kv;
+  std::map<std::string, std::optional<std::string>>& kv = *out;
+  kv.clear();
   std::size_t i = line.find('{');
   if (i == std::string::npos) return false;
   ++i;
@@ -191,6 +193,12 @@ bool FromJson(const std::string& line, RunRecord* r) {
       i = end;
     }
   }
+  return i < line.size();
+}
+
+bool FromJson(const std::string& line, RunRecord* r) {
+  std::map<std::string, std::optional<std::string>> kv;
+  if (!ParseFlatJson(line, &kv)) return false;
   if (!kv.count("scenario") || !kv.count("result")) return false;
   auto s = [&](const char* k) { return kv.count(k) && kv[k] ? *kv[k] : std::string(); };
   auto d = [&](const char* k) -> std::optional<double> {

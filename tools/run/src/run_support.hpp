@@ -48,6 +48,11 @@ std::string ToJson(const RunRecord& r);
 bool FromJson(const std::string& line, RunRecord* r);
 
 std::string JsonEscape(const std::string& s);
+// The keys of a flat JSON object ("key": string | number | true | false | null) with their raw
+// values (strings unescaped, numbers and true/false as written, null as none). False when the
+// line is not one.
+bool ParseFlatJson(const std::string& line,
+                   std::map<std::string, std::optional<std::string>>* out);
 
 // The middle value (mean of the two middle ones for an even count); none for no values.
 std::optional<double> Median(std::vector<double> values);
