@@ -15,6 +15,7 @@
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/sample_messages.hpp"
 #include "quadsag/bus/subscriber.hpp"
+#include "quadsag/bus/wire.hpp"
 
 namespace quadsag::bus {
 namespace {
@@ -77,8 +78,9 @@ void RunStream(benchmark::State& state, Msg msg, double rate_hz, int count) {
   const double seconds = static_cast<double>(send_end - start) * 1e-6;
   state.counters["sent"] = sent;
   state.counters["received"] = received.load();
-  state.counters["drops"] = sent - received.load() + static_cast<double>(sub.counters().rejected +
-                                                                         sub.counters().decode_errors);
+  state.counters["drops"] =
+      sent - received.load() +
+      static_cast<double>(sub.counters().rejected + sub.counters().decode_errors);
   state.counters["lat_mean_us"] = latencies.empty() ? 0 : sum / latencies.size();
   state.counters["lat_p50_us"] = pct(0.50);
   state.counters["lat_p99_us"] = pct(0.99);
@@ -123,8 +125,75 @@ void BM_DecodeValidateRobotState(benchmark::State& state) {
   }
 }
 
+// The schema check every subscriber runs before decoding (quadsag/bus/wire.hpp), alone and as
+// part of the whole guarded decode, next to lcm-gen's decode without it: the cost per message of
+// refusing malformed datagrams before they allocate.
+template <class Msg>
+void WireCheck(benchmark::State& state, const Msg& msg) {
+  std::vector<uint8_t> buf(msg.getEncodedSize());
+  msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  const int type = WireTypeIndex(Msg::getHash());
+  for (auto _ : state) benchmark::DoNotOptimize(CheckWire(type, buf.data(), buf.size(), nullptr));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * buf.size()));
+}
+template <class Msg>
+void Decode(benchmark::State& state, const Msg& msg, bool guarded) {
+  std::vector<uint8_t> buf(msg.getEncodedSize());
+  msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  Msg out = msg;  // sized like the message, as a subscriber's buffer is after the first
+  for (auto _ : state) {
+    if (guarded) {
+      benchmark::DoNotOptimize(SafeDecode(buf.data(), buf.size(), &out, nullptr));
+    } else {
+      benchmark::DoNotOptimize(out.decode(buf.data(), 0, static_cast<int>(buf.size())));
+    }
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * buf.size()));
+}
+void BM_WireCheckRobotState(benchmark::State& s) {
+  WireCheck(s, samples::RobotState());
+}
+void BM_WireCheckCamera424x240(benchmark::State& s) {
+  WireCheck(s, samples::CameraFrame());
+}
+void BM_WireCheckDetections(benchmark::State& s) {
+  WireCheck(s, samples::Detections());
+}
+void BM_WireCheckHeartbeat(benchmark::State& s) {
+  WireCheck(s, samples::Heartbeat());
+}
+void BM_DecodeRobotState(benchmark::State& s) {
+  Decode(s, samples::RobotState(), false);
+}
+void BM_SafeDecodeRobotState(benchmark::State& s) {
+  Decode(s, samples::RobotState(), true);
+}
+void BM_DecodeCamera424x240(benchmark::State& s) {
+  Decode(s, samples::CameraFrame(), false);
+}
+void BM_SafeDecodeCamera424x240(benchmark::State& s) {
+  Decode(s, samples::CameraFrame(), true);
+}
+void BM_DecodeDetections(benchmark::State& s) {
+  Decode(s, samples::Detections(), false);
+}
+void BM_SafeDecodeDetections(benchmark::State& s) {
+  Decode(s, samples::Detections(), true);
+}
+
 BENCHMARK(BM_EncodeRobotState);
 BENCHMARK(BM_DecodeValidateRobotState);
+BENCHMARK(BM_WireCheckRobotState);
+BENCHMARK(BM_WireCheckCamera424x240);
+BENCHMARK(BM_WireCheckDetections);
+BENCHMARK(BM_WireCheckHeartbeat);
+BENCHMARK(BM_DecodeRobotState);
+BENCHMARK(BM_SafeDecodeRobotState);
+BENCHMARK(BM_DecodeCamera424x240);
+BENCHMARK(BM_SafeDecodeCamera424x240);
+BENCHMARK(BM_DecodeDetections);
+BENCHMARK(BM_SafeDecodeDetections);
 BENCHMARK(BM_RobotState1kHz)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RobotStateMaxRate)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Camera424x240At30Hz)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
