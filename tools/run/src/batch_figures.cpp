@@ -76,6 +76,9 @@ bool DrawTimeToGrasp(const std::vector<BatchRow>& rows, const std::string& png,
   }
   spec.x_range = {0.0, bins * width};
   spec.y_range = {0.0, most + 0.5};
+  for (const double v : viz::NiceTicks(0.0, most, 6))  // whole runs only
+    if (std::abs(v - std::round(v)) < 1e-9)
+      spec.y_ticks.push_back({v, std::to_string(std::lround(v))});
   char title[160];
   std::snprintf(title, sizeof(title), "Time to grasp over the %zu grasped runs (bins of %g s)",
                 t.size(), width);
