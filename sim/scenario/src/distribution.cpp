@@ -193,12 +193,15 @@ namespace internal {
 std::string FindConfigAbove(const std::string& file, const std::string& relative) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::path dir = fs::absolute(fs::path(file), ec).parent_path();
-  for (int depth = 0; depth < 32 && !dir.empty(); ++depth) {
-    const fs::path candidate = dir / relative;
-    if (fs::exists(candidate, ec)) return candidate.string();
-    if (dir == dir.parent_path()) break;
-    dir = dir.parent_path();
+  // The file's folder and above, then the current folder and above (a copy of a scenario in a
+  // run folder, loaded by a process started from the repository).
+  for (fs::path dir : {fs::absolute(fs::path(file), ec).parent_path(), fs::current_path(ec)}) {
+    for (int depth = 0; depth < 32 && !dir.empty(); ++depth) {
+      const fs::path candidate = dir / relative;
+      if (fs::exists(candidate, ec)) return candidate.string();
+      if (dir == dir.parent_path()) break;
+      dir = dir.parent_path();
+    }
   }
   return "";
 }
@@ -571,8 +574,9 @@ DrawLimits LoadLimitsFor(const config::YamlReader& reader, const YAML::Node& roo
     const std::string found = FindConfigAbove(file, relative);
     if (found.empty())
       reader.Fail(key,
-                  "missing: no " + relative + " in the folder of this file or above it; set " +
-                      key + ": <path>",
+                  "missing: no " + relative +
+                      " in the folder of this file, the current folder or above them; set " + key +
+                      ": <path>",
                   root);
     return found;
   };
@@ -711,6 +715,8 @@ bool DrawOnce(const Distribution& d, Draws* g, Scenario* s, std::string* why) {
   Object target = DrawObject(cls, g, yaw, cls.name + "1");
   s->target.object_class = cls.name;
   s->target.expect_absent = false;
+  s->mission = Mission{};
+  s->mission.expect = "grasped";  // as a file without a mission block
   const double hz = HalfHeight(target);
   target.pose.xyz = {Quantize(xy.x()), Quantize(xy.y()), QuantizeUp(hz)};
   const double target_distance = (target.pose.xyz.head<2>() - base).norm();

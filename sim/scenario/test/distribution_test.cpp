@@ -78,6 +78,11 @@ void ExpectSameScenario(const Scenario& a, const Scenario& b, const std::string&
   EXPECT_EQ(a.target.object_class, b.target.object_class) << what;
   EXPECT_EQ(a.success.lift_height, b.success.lift_height) << what;
   EXPECT_EQ(a.camera.width, b.camera.width) << what;
+  EXPECT_EQ(a.camera.height, b.camera.height) << what;
+  EXPECT_EQ(a.camera.fps, b.camera.fps) << what;
+  EXPECT_EQ(a.success.hold_time, b.success.hold_time) << what;
+  EXPECT_EQ(a.mission.tree, b.mission.tree) << what;
+  EXPECT_EQ(a.mission.expect, b.mission.expect) << what;
   ASSERT_EQ(a.objects.size(), b.objects.size()) << what;
   for (std::size_t i = 0; i < a.objects.size(); ++i) {
     const Object &x = a.objects[i], &y = b.objects[i];
@@ -154,6 +159,7 @@ TEST(Benchmark, ThousandDrawsAreValid) {
     std::snprintf(idx, sizeof(idx), "%04d", d.index);
     EXPECT_EQ(s.name, "sag_" + std::string(idx) + "_" + d.category);
     EXPECT_TRUE(s.randomize.empty()) << what;
+    EXPECT_EQ(s.mission.expect, "grasped") << what;  // what tools/run judges a run by
 
     // Loads back from its yaml with the same values, and passes the scenario's checks.
     Scenario back;

@@ -243,7 +243,9 @@ TEST(Scenarios, MissingFileAndSyntaxErrorsAreReported) {
 TEST(Scenarios, ARandomizedFieldAppearsOnce) {
   EXPECT_EQ(ErrorOf(Text(Bottle("[1.6, 0.8, 0.11]"),
                          "randomize:\n  robot.base.yaw: [0, 1]\n  robot.base.yaw: [0, 2]\n")),
-            "t.yaml: randomize.robot.base.yaw: appears twice (line 9)");
+            // The YAML parser refuses a duplicate key of any mapping (libs/config) before the
+            // randomize reader sees it.
+            "t.yaml:9:3: duplicate key 'robot.base.yaw' (first at line 8)");
 }
 
 TEST(Scenarios, DefaultsAreDocumentedValues) {

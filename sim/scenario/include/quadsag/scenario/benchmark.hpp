@@ -6,9 +6,10 @@
 //
 //   name: sag                    required, non-empty, no '/'
 //   gripper: ../robot/gripper.yaml        default: configs/robot/gripper.yaml of the first
-//   detector: ../perception/detector.yaml  folder above this file that has it; relative paths
-//                                from this file's folder. The stroke and the colour profiles
-//                                every category is checked against.
+//   detector: ../perception/detector.yaml  folder that has it from this file's folder up, then
+//                                from the current folder up; relative paths from this file's
+//                                folder. The stroke and the colour profiles every category is
+//                                checked against (also in a scenario file's draw: block).
 //   stroke_margin: 0.005         default 0.005 m: closing widths <= stroke - margin
 //   objects: {...}               default per-class ranges for every category (distribution.hpp)
 //   categories:                  required, at least one
