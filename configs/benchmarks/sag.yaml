@@ -95,16 +95,18 @@ categories:
     distractors: {other_class: [1, 3], bearing: [-1.2, 1.2], distance: [1.0, 3.5],
                   min_spacing: 0.3}
   # The target slides on the ground: before the grasp phase (while the robot searches and
-  # walks) and during it (from about when the robot arrives, 8-14 s in the suite).
+  # walks) and during it (from about when the robot arrives, 8-14 s in the suite). Bottles and
+  # boxes only: the simulator sets an object's velocity during a segment and lets go after it,
+  # so a ball would roll on; friction stops a bottle or a box at once.
   - name: moving_before
     share: 0.05
     duration: 70
     robot: {yaw: [-3.14159, 3.14159]}
-    target: {classes: {bottle: 1, box: 1, ball: 1}, bearing: [-0.5, 0.5], distance: [1.5, 2.4]}
+    target: {classes: {bottle: 1, box: 1}, bearing: [-0.5, 0.5], distance: [1.5, 2.4]}
     moving: {share: 1.0, start: [1, 5], speed: [0.05, 0.2], for: [2, 6]}
   - name: moving_during
     share: 0.05
     duration: 70
     robot: {yaw: [-3.14159, 3.14159]}
-    target: {classes: {bottle: 1, box: 1, ball: 1}, bearing: [-0.5, 0.5], distance: [1.5, 2.4]}
+    target: {classes: {bottle: 1, box: 1}, bearing: [-0.5, 0.5], distance: [1.5, 2.4]}
     moving: {share: 1.0, start: [8, 14], speed: [0.05, 0.2], for: [1.5, 4]}

@@ -534,6 +534,13 @@ class DistributionConverter {
              "a motion may end at " + Num(m.start.hi + m.duration.hi) +
                  " s (start hi + for hi), after the duration of " + Num(d.duration) + " s",
              n["for"]);
+      for (const auto& [name, w] : d.target_classes)
+        if (m.share > 0.0 && w > 0.0 && d.FindClass(name)->shape == Shape::kSphere)
+          Fail(p,
+               "class '" + name +
+                   "' is a sphere: it would roll on after its motion (the simulator sets an "
+                   "object's velocity only during a segment); give it weight 0 or drop moving",
+               n);
       if (d.table && m.share > 0.0)
         Fail(p, "a target on a table cannot move (it would leave the table); drop table or moving",
              n);

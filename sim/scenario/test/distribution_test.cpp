@@ -501,6 +501,18 @@ TEST(DistributionRejects, MovingPastTheDuration) {
                 "the duration of 60 s (line 18)");
 }
 
+TEST(DistributionRejects, MovingBall) {
+  EXPECT_EQ(LoadError(Bench("    duration: 60\n"
+                            "    target: {classes: {bottle: 1, ball: 2}, bearing: [-0.5, 0.5], "
+                            "distance: [1.4, 2.0]}\n"
+                            "    moving: {share: 0.5, start: [5, 10], speed: [0.1, 0.2], for: "
+                            "[1, 3]}\n")),
+            Name() +
+                ": categories[0].moving: class 'ball' is a sphere: it would roll on after its "
+                "motion (the simulator sets an object's velocity only during a segment); give it "
+                "weight 0 or drop moving (line 18)");
+}
+
 TEST(DistributionRejects, MovingOnATable) {
   EXPECT_EQ(LoadError(Bench(std::string(kPlain) +
                             "    table: {height: [0.4, 0.45], depth: [0.5, 0.6], width: [0.5, "

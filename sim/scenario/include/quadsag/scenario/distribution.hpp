@@ -55,7 +55,8 @@
 //                                two drawn objects (and the table)
 //     farther_by: 0.5            default 0.5, m
 //   moving:                      default none: the target moves in a share of the draws, on the
-//                                ground (a target on a table cannot move)
+//                                ground (a target on a table cannot move, nor a sphere: it
+//                                would roll on after the segment)
 //     share: 0.5                 in [0, 1]
 //     start: [lo, hi]            s, motion start (>= 0)
 //     speed: [lo, hi]            m/s, 0 < lo, hi <= kMaxMovingSpeed
