@@ -32,3 +32,11 @@ quadsag_add_test(hostile_clock_test
   SOURCES hostile_clock_test.cpp
   DEPS quadsag_trunk_controller_node quadsag::simnode
   LABELS unit)
+
+# A log with hostile events through the viz log reader (video, plot).
+if(TARGET quadsag_viz_lib)
+  quadsag_add_test(hostile_log_test
+    SOURCES hostile_log_test.cpp
+    DEPS quadsag_viz_lib quadsag::bus
+    LABELS unit)
+endif()

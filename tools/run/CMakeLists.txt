@@ -13,7 +13,7 @@ target_link_libraries(quadsag_batch PUBLIC quadsag_run_support quadsag::scenario
 
 quadsag_add_executable(quadsag_run SOURCES src/main.cpp
   DEPS quadsag_batch quadsag_run_support quadsag::launcher quadsag::scenario quadsag::lcmtypes
-       PkgConfig::LCM)
+       quadsag::bus PkgConfig::LCM)
 target_compile_definitions(quadsag_run PRIVATE QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Beside quadsag_launch: a run starts the launcher from its own folder.
 set_target_properties(quadsag_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -4,6 +4,6 @@ target_include_directories(quadsag_top_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(quadsag_top_stats PRIVATE quadsag_warnings)
 
 quadsag_add_executable(quadsag_top SOURCES src/main.cpp
-  DEPS quadsag_top_stats quadsag_logtools_common quadsag::lcmtypes)
+  DEPS quadsag_top_stats quadsag_logtools_common quadsag::lcmtypes quadsag::bus)
 
 quadsag_add_test(top_stats_test SOURCES test/bus_stats_test.cpp DEPS quadsag_top_stats)

@@ -244,7 +244,7 @@ TEST_F(SagTreeTest, WalkUsesConfiguredDistanceAndTrot) {
   }));
   const SagOutputs& o = StepOnce();
   EXPECT_DOUBLE_EQ(o.command.ee_object_distance, 0.75);
-  EXPECT_EQ(o.command.gait, base_command_t::GAIT_TROT);
+  EXPECT_EQ(o.command.gait, int8_t{base_command_t::GAIT_TROT});  // LCM constants: no definition
   EXPECT_EQ(o.phase, Phase::kApproach);
 }
 

@@ -33,7 +33,7 @@ TEST(SupervisorNodeTest, TicksAtFiftyHertzOfRobotTimeAndPublishes) {
   }
   EXPECT_EQ(node.ticks(), 5);
   EXPECT_EQ(commands.counters().messages, 5u);
-  EXPECT_EQ(commands.latest().base_units, sag_command_t::BASE_MAINTAIN_POSE);
+  EXPECT_EQ(commands.latest().base_units, int32_t{sag_command_t::BASE_MAINTAIN_POSE});
   ASSERT_GE(status.counters().messages, 1u);
   EXPECT_EQ(status.latest().phase, "search");
   EXPECT_EQ(status.latest().tree_id, "SAG");

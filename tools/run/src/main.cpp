@@ -30,6 +30,7 @@
 #include "benchmark_batch.hpp"
 #include "inject.hpp"
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/bus/wire.hpp"
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/launcher/graph.hpp"
 #include "quadsag/launcher/launcher.hpp"
@@ -355,6 +356,17 @@ struct Listener {
   }
 };
 
+// The runner's own subscriptions, schema-checked (quadsag/bus/wire.hpp): a malformed datagram
+// is skipped instead of an exception out of LCM's decode, and no member-function subscribe (it
+// trips UBSan in LCM 1.3: issue 17).
+template <class Msg,
+          void (Listener::*kHandler)(const lcm::ReceiveBuffer*, const std::string&, const Msg*)>
+void OnChecked(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Listener* self) {
+  Msg msg;
+  if (!quadsag::bus::SafeDecode(rbuf->data, rbuf->data_size, &msg, nullptr)) return;
+  (self->*kHandler)(rbuf, channel, &msg);
+}
+
 int Run(const RunOptions& opt) {
   const double wall_start = WallNow();
   RunRecord rec;
@@ -514,9 +526,11 @@ int Run(const RunOptions& opt) {
   RunMonitor monitor(mc);
   Listener listener;
   listener.monitor = &monitor;
-  lcm.subscribe("SIM_TRUTH", &Listener::OnTruth, &listener);
-  lcm.subscribe("BT_STATUS", &Listener::OnBt, &listener)->setQueueCapacity(1000);
-  lcm.subscribe("HEARTBEAT", &Listener::OnHeartbeat, &listener)->setQueueCapacity(200);
+  lcm.subscribeFunction("SIM_TRUTH", &OnChecked<sim_truth_t, &Listener::OnTruth>, &listener);
+  lcm.subscribeFunction("BT_STATUS", &OnChecked<bt_status_t, &Listener::OnBt>, &listener)
+      ->setQueueCapacity(1000);
+  lcm.subscribeFunction("HEARTBEAT", &OnChecked<heartbeat_t, &Listener::OnHeartbeat>, &listener)
+      ->setQueueCapacity(200);
 
   struct sigaction sa {};
   sa.sa_handler = OnSignal;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bus_stats.hpp"
+#include "quadsag/bus/wire.hpp"
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/lcmreflect/decoder.hpp"
 #include "types_dir.hpp"
@@ -142,7 +143,8 @@ class BusMonitor {
 
   void OnHeartbeat(const void* data, size_t size, int64_t now_us) {
     heartbeat_t heartbeat;
-    if (heartbeat.decode(data, 0, static_cast<int>(size)) < 0) {
+    // Schema-checked and guarded (quadsag/bus/wire.hpp): a malformed heartbeat is counted.
+    if (!quadsag::bus::SafeDecode(data, size, &heartbeat, nullptr)) {
       processes_.CountRejected();
       return;
     }

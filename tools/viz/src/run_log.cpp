@@ -9,6 +9,7 @@
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/bt_status_t.hpp"
 #include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/wire.hpp"
 #include "quadsag/detections_t.hpp"
 #include "quadsag/robot_state_t.hpp"
 #include "quadsag/sag_command_t.hpp"
@@ -31,9 +32,12 @@ Eigen::Quaterniond Q(const double* q) {
   return r.normalized();
 }
 
+// Schema-checked and guarded (quadsag/bus/wire.hpp): a hostile or corrupt event is a counted
+// decode error, never an exception that ends the whole video or plot.
 template <class Msg>
 bool Decode(const lcm::LogEvent& e, Msg* msg) {
-  return msg->decode(e.data, 0, e.datalen) == e.datalen;
+  return e.datalen >= 0 && bus::SafeDecode(e.data, static_cast<size_t>(e.datalen), msg, nullptr) &&
+         msg->getEncodedSize() == e.datalen;
 }
 
 // Checks what lcm::LogFile would not: that the path is a readable, non-empty LCM log.
