@@ -175,6 +175,7 @@ struct SimNode::Impl {
       if (p.config.channel == channel) {
         p.answered_utime = std::max(p.answered_utime, utime);
         p.heard = true;
+        p.consecutive_timeouts = 0;
         Rejoin(&p);
       }
   }
@@ -194,6 +195,7 @@ struct SimNode::Impl {
       if (p.config.channel == "GRASP_CANDIDATES") {
         p.answered_request = std::max(p.answered_request, c.request_id);
         p.heard = true;
+        p.consecutive_timeouts = 0;
         Rejoin(&p);
       }
     if (c.request_id == pending_grasp_request) pending_grasp_request = -1;
@@ -356,7 +358,8 @@ struct SimNode::Impl {
       }
       bus.Handle(static_cast<int>(std::min<int64_t>(left / 1000 + 1, 50)));
     }
-    for (auto& p : participants) p.consecutive_timeouts = 0;
+    // Timeouts in a row are counted per participant and cleared by its own answers only: a
+    // silent trunk controller (every 4th step) is dropped although the arm answers in between.
   }
 
   // Lockstep start: hold the first state until every participant has been heard from.

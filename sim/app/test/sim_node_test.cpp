@@ -107,7 +107,9 @@ TEST(SimNode, LockstepDropsASilentParticipantAndTakesItBackWhenItAnswers) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);
   SimNodeOptions o = Options();
-  o.participants = {{"arm_controller", "ARM_COMMAND", "period", 1}};
+  // The trunk controller goes silent; the arm controller answers every step throughout.
+  o.participants = {{"trunk_controller", "LEG_COMMAND", "period", 4},
+                    {"arm_controller", "ARM_COMMAND", "period", 1}};
   o.camera.enabled = false;
   o.lockstep_start_timeout_s = 0;
   o.lockstep_timeout_s = 0.001;
@@ -122,16 +124,21 @@ TEST(SimNode, LockstepDropsASilentParticipantAndTakesItBackWhenItAnswers) {
     return (t >= 100000 && t < 150000) || (t >= 250000 && t < 300000);
   };
   bus::Publisher<arm_command_t> arm(*bus, bus::channels::kArmCommand);
+  bus::Publisher<leg_command_t> legs(*bus, bus::channels::kLegCommand);
   bus::Subscriber<robot_state_t> state(*bus, bus::channels::kRobotState, 200,
                                        [&](const robot_state_t& s) {
-                                         if (silent(s.utime)) return;
                                          arm_command_t a{};
                                          a.utime = s.utime;
                                          arm.Publish(a);
+                                         if (silent(s.utime) || s.utime % 4000 != 0) return;
+                                         leg_command_t l{};
+                                         l.utime = s.utime;
+                                         legs.Publish(l);
                                        });
   node->Run(0.4);
-  // Each window: three timeouts, then the step goes on without it; its next answer brings it
-  // back, so the second window is waited for (and timed out) again.
+  // Each window: three timeouts in a row for the trunk (the arm's answers in between do not
+  // clear them), then the steps go on without it; its next answer brings it back, so the second
+  // window is waited for (and timed out) again.
   EXPECT_EQ(node->counters().lockstep_timeouts, 6);
   EXPECT_EQ(node->counters().lockstep_rejoins, 2);
 }
