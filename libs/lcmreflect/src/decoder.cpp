@@ -98,25 +98,10 @@ class MessageDecoder {
 
  private:
   static size_t MinimumSize(const TypeRef& type) {
-    switch (type.kind) {
-      case ScalarKind::kInt8:
-      case ScalarKind::kBoolean:
-      case ScalarKind::kByte:
-        return 1;
-      case ScalarKind::kInt16:
-        return 2;
-      case ScalarKind::kInt32:
-      case ScalarKind::kFloat:
-        return 4;
-      case ScalarKind::kInt64:
-      case ScalarKind::kDouble:
-        return 8;
-      case ScalarKind::kString:
-        return 5;  // length + the terminating NUL
-      case ScalarKind::kStruct:
-        return 0;  // checked member by member
-    }
-    return 0;
+    // A string is at least its length and the terminating NUL; a struct is checked member by
+    // member.
+    if (type.kind == ScalarKind::kString) return 5;
+    return PrimitiveWireBytes(type.kind);
   }
 
   void Need(size_t bytes, const std::string& name) const {

@@ -47,6 +47,27 @@ bool IsIntegerKind(ScalarKind kind) {
          kind == ScalarKind::kInt64;
 }
 
+size_t PrimitiveWireBytes(ScalarKind kind) {
+  switch (kind) {
+    case ScalarKind::kInt8:
+    case ScalarKind::kBoolean:
+    case ScalarKind::kByte:
+      return 1;
+    case ScalarKind::kInt16:
+      return 2;
+    case ScalarKind::kInt32:
+    case ScalarKind::kFloat:
+      return 4;
+    case ScalarKind::kInt64:
+    case ScalarKind::kDouble:
+      return 8;
+    case ScalarKind::kString:
+    case ScalarKind::kStruct:
+      return 0;
+  }
+  return 0;
+}
+
 namespace {
 
 const std::map<std::string, ScalarKind, std::less<>>& PrimitiveNames() {

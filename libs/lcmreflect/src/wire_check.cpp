@@ -11,27 +11,6 @@ namespace {
 // Sizing members of one struct instance kept on the stack while walking it.
 constexpr int kMaxSlots = 16;
 
-size_t PrimitiveBytes(ScalarKind kind) {
-  switch (kind) {
-    case ScalarKind::kInt8:
-    case ScalarKind::kBoolean:
-    case ScalarKind::kByte:
-      return 1;
-    case ScalarKind::kInt16:
-      return 2;
-    case ScalarKind::kInt32:
-    case ScalarKind::kFloat:
-      return 4;
-    case ScalarKind::kInt64:
-    case ScalarKind::kDouble:
-      return 8;
-    case ScalarKind::kString:
-    case ScalarKind::kStruct:
-      return 0;
-  }
-  return 0;
-}
-
 bool IsPrimitive(ScalarKind kind) {
   return kind != ScalarKind::kString && kind != ScalarKind::kStruct;
 }
@@ -108,7 +87,7 @@ struct WireChecker::Walk {
       case ScalarKind::kStruct:
         return Struct(o.nested, depth + 1, o);
       default: {
-        const size_t bytes = PrimitiveBytes(o.kind);
+        const size_t bytes = PrimitiveWireBytes(o.kind);
         if (!Need(o, bytes)) return false;
         if (o.store_slot >= 0) slots[o.store_slot] = ReadSigned(data + pos, o.kind);
         pos += bytes;
@@ -237,7 +216,7 @@ WireChecker::WireChecker(const TypeRegistry& registry, WireLimits limits)
     else if (op.kind == ScalarKind::kStruct)
       op.element_min_bytes = structs_[static_cast<size_t>(op.nested)].min_bytes;
     else
-      op.element_min_bytes = PrimitiveBytes(op.kind);
+      op.element_min_bytes = PrimitiveWireBytes(op.kind);
   }
 }
 
@@ -256,7 +235,7 @@ size_t WireChecker::MinBytes(int index, std::vector<int>& state) {
       count = dim.variable ? 0 : count * static_cast<size_t>(dim.fixed);
     }
     if (count == 0) continue;
-    size_t element = PrimitiveBytes(op.kind);
+    size_t element = PrimitiveWireBytes(op.kind);
     if (op.kind == ScalarKind::kString) element = 5;
     if (op.kind == ScalarKind::kStruct) element = MinBytes(op.nested, state);
     total += count * element;

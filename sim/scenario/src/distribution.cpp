@@ -12,6 +12,7 @@
 #include <set>
 
 #include "distribution_yaml.hpp"
+#include "number_text.hpp"
 #include "quadsag/config/yaml_reader.hpp"
 #include "quadsag/model/description.hpp"
 #include "quadsag/perception/config.hpp"
@@ -24,17 +25,8 @@ constexpr double kQuantum = 1e-4;  // drawn lengths, angles, masses: 0.1 mm, 0.1
 constexpr int64_t kMaxColorsChecked = int64_t{1} << 22;
 constexpr int kPlacementTries = 30;  // per distractor, within one attempt
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
-}
-
-std::string Fixed3(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3f", v);
-  return buf;
-}
+using internal::Fixed3;
+using internal::Num;
 
 // Shortest decimal that reads back as exactly v.
 std::string Exact(double v) {

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "distribution_yaml.hpp"
+#include "number_text.hpp"
 #include "quadsag/config/yaml_reader.hpp"
 
 namespace quadsag::scenario {
@@ -170,17 +171,8 @@ struct ScenarioYaml {
   }
 };
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
-}
-
-std::string Fixed3(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3f", v);
-  return buf;
-}
+using internal::Fixed3;
+using internal::Num;
 
 std::string LineOf(int line) {
   return line > 0 ? " (line " + std::to_string(line) + ")" : "";

@@ -1,6 +1,7 @@
 // The in-memory model of LCM type definitions (.lcm files), as lcm-gen sees them.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ enum class ScalarKind {
 const char* ScalarKindName(ScalarKind kind);
 // True for int8_t..int64_t (the kinds that may size a variable array).
 bool IsIntegerKind(ScalarKind kind);
+// Bytes one value of a fixed-size primitive takes on the wire; 0 for kString and kStruct (their
+// size depends on the data).
+size_t PrimitiveWireBytes(ScalarKind kind);
 
 struct TypeRef {
   ScalarKind kind = ScalarKind::kInt32;
