@@ -145,28 +145,6 @@ std::string Stamp() {
   return buf;
 }
 
-std::string DescribeStatus(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    return "killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
-  }
-  return "status " + std::to_string(status);
-}
-
-// The last `n` non-empty lines of a file, joined with " | " (why a process died).
-std::string Tail(const std::string& file, int n) {
-  std::ifstream in(file);
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);)
-    if (!l.empty()) lines.push_back(l);
-  std::string out;
-  for (std::size_t i = lines.size() > static_cast<std::size_t>(n) ? lines.size() - n : 0;
-       i < lines.size(); ++i)
-    out += (out.empty() ? "" : " | ") + lines[i];
-  return out;
-}
-
 bool WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
@@ -267,7 +245,7 @@ class EventsWatcher {
         pids_[name] = -1;
         std::string how = detail;
         if (const auto s = detail.find("status="); s != std::string::npos)
-          how = DescribeStatus(std::atoi(detail.c_str() + s + 7));
+          how = DescribeWaitStatus(std::atoi(detail.c_str() + s + 7));
         pending_[name] = {how, wall_now};
       } else if (what == "backoff") {
         ++restarts_[name];
@@ -287,7 +265,7 @@ class EventsWatcher {
         } else {
           found = "process '" + name + "' failed (" + detail + ")";
         }
-        const std::string tail = Tail(run_dir + "/" + name + ".log", 3);
+        const std::string tail = TailLines(run_dir + "/" + name + ".log", 3);
         if (!tail.empty()) found += "; its last output: " + tail;
       }
       if (what == "failed") pending_.erase(name);
@@ -297,7 +275,7 @@ class EventsWatcher {
     for (const auto& [name, p] : pending_) {
       if (!found.empty() || wall_now - p.wall < 1.0) continue;
       found = "process '" + name + "' exited (" + p.how + ") and is not restarted";
-      const std::string tail = Tail(run_dir + "/" + name + ".log", 3);
+      const std::string tail = TailLines(run_dir + "/" + name + ".log", 3);
       if (!tail.empty()) found += "; its last output: " + tail;
     }
     return found;
@@ -608,8 +586,8 @@ int Run(const RunOptions& opt) {
     }
     if (waitpid(launcher_pid, &launcher_status, WNOHANG) == launcher_pid) {
       launcher_gone = true;
-      const std::string tail = Tail(run_dir + "/launch.log", 2);
-      monitor.Fail("the launcher ended early (" + DescribeStatus(launcher_status) + ")" +
+      const std::string tail = TailLines(run_dir + "/launch.log", 2);
+      monitor.Fail("the launcher ended early (" + DescribeWaitStatus(launcher_status) + ")" +
                    (tail.empty() ? "" : ": " + tail));
       break;
     }
@@ -683,7 +661,7 @@ int Run(const RunOptions& opt) {
       rec.video = avi;
     } else {
       std::fprintf(stderr, "quadsag_run: the video failed: %s (see %s/video.log)\n",
-                   Tail(run_dir + "/video.log", 2).c_str(), run_dir.c_str());
+                   TailLines(run_dir + "/video.log", 2).c_str(), run_dir.c_str());
     }
   }
   events->Poll(run_dir, WallNow());  // restarts up to the end
