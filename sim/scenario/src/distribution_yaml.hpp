@@ -14,8 +14,11 @@ namespace quadsag::scenario::internal {
 
 using Range2 = std::array<double, 2>;
 
-struct SizeRangesYaml {
-  std::optional<Range2> radius, length, x, y, z;
+// The size keys of every shape (which ones a shape needs is checked after reading): a value
+// each in a scenario, a range each in a distribution.
+template <class T>
+struct SizeKeysYaml {
+  std::optional<T> radius, length, x, y, z;
   template <class A>
   void Serialize(A* a) {
     a->Visit("radius", &radius);
@@ -28,7 +31,7 @@ struct SizeRangesYaml {
 
 struct ObjectClassYaml {
   std::string shape;
-  SizeRangesYaml size;
+  SizeKeysYaml<Range2> size;
   Range2 mass{};
   std::optional<Range2> friction;
   std::array<std::array<int, 3>, 2> color{};

@@ -33,17 +33,7 @@ struct PoseYaml {
   }
 };
 
-struct SizeYaml {
-  std::optional<double> radius, length, x, y, z;
-  template <class A>
-  void Serialize(A* a) {
-    a->Visit("radius", &radius);
-    a->Visit("length", &length);
-    a->Visit("x", &x);
-    a->Visit("y", &y);
-    a->Visit("z", &z);
-  }
-};
+using SizeYaml = internal::SizeKeysYaml<double>;
 
 struct MotionYaml {
   double t = 0.0;
