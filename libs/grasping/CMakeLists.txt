@@ -7,7 +7,7 @@ find_package(OpenMP)
 
 quadsag_add_library(grasping
   SOURCES src/params.cpp src/depth_cloud.cpp src/cloud_processing.cpp src/hand_search.cpp
-          src/refine.cpp src/grasp_generator.cpp
+          src/refine.cpp src/shape_fit.cpp src/shape_grasps.cpp src/grasp_generator.cpp
   PUBLIC_DEPS quadsag::model quadsag::lcmtypes Eigen3::Eigen
   PRIVATE_DEPS ${PCL_LIBRARIES} Ceres::ceres)
 # PCL's headers are only needed by src/cloud_processing.cpp; keep them and their definitions private.
@@ -19,6 +19,7 @@ endif()
 
 quadsag_add_test(grasping_test
   SOURCES test/depth_cloud_test.cpp test/params_test.cpp test/grasp_generator_test.cpp
+          test/shape_grasps_test.cpp
   DEPS quadsag::grasping
   LABELS unit)
 

@@ -137,6 +137,7 @@ void GraspGeneratorNode::OnRequest(const grasp_request_t& request) {
       have_box = FindBox(request, *frame, &box, &why);
     if (have_box) {
       params_.max_grasps_override = std::min(request.max_grasps, kMaxReplyGrasps);
+      params_.target_class.assign(request.target_class);
       generator_->Generate(*frame, box, params_, &result_);
       why = result_.failure_reason;
     }

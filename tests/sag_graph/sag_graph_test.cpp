@@ -10,6 +10,7 @@
 #include <string>
 
 #include "graph_harness.hpp"
+#include "quadsag/arm_command_t.hpp"
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/bt_status_t.hpp"
 #include "quadsag/bus/channels.hpp"
@@ -27,8 +28,24 @@ struct MissionResult {
   double max_lift = 0;
   std::string last_phase;
   bool fell = false;
+  // Grasp attempts (the fingers commanded closed) and those in which the target had moved more
+  // than 1 cm since the reach began (SIM_TRUTH): the hand touched it on the way in.
+  int closes = 0;
+  int displaced_closes = 0;
 };
 
+// Position of the scenario's target in SIM_TRUTH (false when absent).
+bool TargetPosition(const sim_truth_t& t, Eigen::Vector3d* p) {
+  for (const object_truth_t& o : t.objects) {
+    if (o.name == t.target_name) {
+      *p = Eigen::Vector3d(o.p_W[0], o.p_W[1], o.p_W[2]);
+      return true;
+    }
+  }
+  return false;
+}
+
+// timeout_s <= 0: the scenario's duration.
 MissionResult RunMission(const std::string& scenario_file, double timeout_s,
                          std::optional<uint64_t> seed = std::nullopt) {
   MissionResult r;
@@ -58,8 +75,42 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
           r.last_phase = s.phase;
         }
       });
+  if (timeout_s <= 0) timeout_s = scenario.duration > 0 ? scenario.duration : 120.0;
   bus::Subscriber<arm_status_t> arm_status(graph->bus(), bus::channels::kArmStatus, 4);
-  bus::Subscriber<sag_command_t> sag_command(graph->bus(), bus::channels::kSagCommand, 4);
+  bool reaching = false, closing = false;
+  Eigen::Vector3d p_reach_start = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_tcp = Eigen::Vector3d::Zero();
+  bus::Subscriber<sag_command_t> sag_command(
+      graph->bus(), bus::channels::kSagCommand, 4, [&](const sag_command_t& c) {
+        const bool reach = (c.arm_units & sag_command_t::ARM_GRASP_POSE) != 0 &&
+                           c.gripper_mode == arm_command_t::GRIPPER_OPEN;
+        const bool close = (c.arm_units & sag_command_t::ARM_GRASP_POSE) != 0 &&
+                           c.gripper_mode == arm_command_t::GRIPPER_CLOSE;
+        Eigen::Vector3d p;
+        if (trace && c.has_grasp &&
+            (c.grasp.p_W_tcp[0] != last_tcp.x() || c.grasp.p_W_tcp[1] != last_tcp.y())) {
+          last_tcp = Eigen::Vector3d(c.grasp.p_W_tcp[0], c.grasp.p_W_tcp[1], c.grasp.p_W_tcp[2]);
+          const Eigen::Matrix3d R = Eigen::Quaterniond(c.grasp.quat_WG[0], c.grasp.quat_WG[1],
+                                                       c.grasp.quat_WG[2], c.grasp.quat_WG[3])
+                                        .toRotationMatrix();
+          std::printf(
+              "  %7.2f s  grasp tcp %+.3f %+.3f %+.3f approach %+.2f %+.2f %+.2f closing "
+              "%+.2f %+.2f %+.2f width %.3f score %.2f\n",
+              c.utime * 1e-6, last_tcp.x(), last_tcp.y(), last_tcp.z(), R(0, 0), R(1, 0), R(2, 0),
+              R(0, 1), R(1, 1), R(2, 1), c.grasp.width, c.grasp.score);
+        }
+        if (reach && !reaching && TargetPosition(graph->Truth(), &p)) p_reach_start = p;
+        if (close && !closing && reaching && TargetPosition(graph->Truth(), &p)) {
+          ++r.closes;
+          const bool moved = (p - p_reach_start).norm() > 0.01;
+          r.displaced_closes += moved ? 1 : 0;
+          if (trace)
+            std::printf("  %7.2f s  close: target moved %.3f m since the reach began\n",
+                        c.utime * 1e-6, (p - p_reach_start).norm());
+        }
+        reaching = reach;
+        closing = close;
+      });
   bus::Subscriber<robot_state_t> state(graph->bus(), bus::channels::kRobotState, 4);
   int64_t last_detection_print = -1000000;
   bus::Subscriber<detections_t> detections(
@@ -110,6 +161,10 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
   std::printf("%s: %s at %.1f s of sim time, highest lift %.3f m, last phase %s%s\n",
               scenario_file.c_str(), r.grasped ? "grasped" : "NOT grasped", graph->time(),
               r.max_lift, r.last_phase.c_str(), r.fell ? ", robot fell" : "");
+  // One parseable line per mission for quick in-process batches.
+  std::printf("RESULT %s grasped=%d t_grasped=%.2f sim_s=%.2f phase=%s closes=%d displaced=%d\n",
+              scenario_file.c_str(), r.grasped ? 1 : 0, r.t_grasped, graph->time(),
+              r.last_phase.c_str(), r.closes, r.displaced_closes);
   return r;
 }
 
@@ -125,7 +180,7 @@ TEST(SagGraph, ScenariosFromTheEnvironment) {
     std::optional<uint64_t> seed;
     const auto at = item.find('@');
     if (at != std::string::npos) seed = std::stoull(item.substr(at + 1));
-    const MissionResult r = RunMission(item.substr(0, at), 120.0, seed);
+    const MissionResult r = RunMission(item.substr(0, at), 0.0, seed);
     ++runs;
     grasped += r.grasped ? 1 : 0;
   }

@@ -11,6 +11,8 @@
 #include "depth_cloud.hpp"
 #include "hand_search.hpp"
 #include "refine.hpp"
+#include "shape_fit.hpp"
+#include "shape_grasps.hpp"
 
 namespace quadsag::grasping {
 namespace {
@@ -25,17 +27,6 @@ struct Orientation {
   Eigen::Vector3d origin;
   Eigen::Matrix3d R_WG;
 };
-
-// Right-handed G from approach x and closing y (orthonormalised; y is adjusted, x kept).
-Eigen::Matrix3d FromApproachClosing(const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
-  Eigen::Matrix3d R;
-  const Eigen::Vector3d xn = x.normalized();
-  const Eigen::Vector3d yn = (y - y.dot(xn) * xn).normalized();
-  R.col(0) = xn;
-  R.col(1) = yn;
-  R.col(2) = xn.cross(yn);
-  return R;
-}
 
 double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   // The hand is symmetric under a half turn about its approach: compare with both.
@@ -65,6 +56,8 @@ struct GraspGenerator::Impl {
   std::vector<internal::Contact> contacts;
   std::vector<Eigen::Vector3f> finite_points;
   std::vector<Eigen::Vector3f> no_obstacles;
+  std::vector<internal::ShapeGrasp> shape_poses;
+  std::vector<internal::HandCandidate> shape_candidates;
   std::mt19937 rng;
 };
 
@@ -111,6 +104,97 @@ double SilhouetteWidth(const Eigen::Matrix3Xf& points, const Eigen::Vector3d& p_
     narrowest = std::min<double>(narrowest, proj.maxCoeff() - proj.minCoeff());
   }
   return narrowest;
+}
+
+int MaxGrasps(const GraspParams& params) {
+  return params.max_grasps_override > 0 ? params.max_grasps_override : params.output.max_grasps;
+}
+
+// Model-based candidates: the class's shape fitted to the view, poses placed on it, each checked
+// along its path from the pre-grasp; best first. Empty (with *why) when the class has no shape
+// or the fit fails.
+void ShapeCandidates(internal::HandSearch& search, const internal::ProcessedCloud& cloud,
+                     const internal::SearchContext& ctx, const HandGeometry& hand,
+                     const GraspParams& params, std::vector<internal::ShapeGrasp>* poses,
+                     std::vector<internal::HandCandidate>* out, GraspStats* stats,
+                     std::string* why) {
+  out->clear();
+  why->clear();
+  const auto it = params.shapes.class_shapes.find(params.target_class);
+  if (params.target_class.empty() || it == params.shapes.class_shapes.end()) return;
+  ShapeKind kind = ShapeKind::kSphere;
+  if (!ShapeKindFromString(it->second, &kind)) return;  // refused by IsValid
+  internal::FittedShape shape;
+  const double ground_z = params.ground.enabled ? params.ground.height : -1e9;
+  if (!internal::FitShape(kind, cloud.points, cloud.normals, ground_z, params.shapes, &shape, why))
+    return;
+  stats->shape_fitted = true;
+  stats->shape_rms = shape.rms;
+  stats->shape_centre = shape.centre;
+  stats->shape_half_extents = shape.half_extents;
+  poses->clear();
+  internal::ShapeGrasps(shape, hand, params.shapes, ctx.p_W_robot, poses);
+  const double half_stroke = 0.5 * hand.stroke;
+  for (const internal::ShapeGrasp& g : *poses) {
+    ++stats->shape_poses;
+    if (g.width + 2 * params.shapes.width_clearance > hand.stroke + 1e-9) {
+      ++stats->rejected_too_wide;
+      continue;
+    }
+    const double margin = half_stroke - 0.5 * g.width;
+    const double clearance = std::min(params.shapes.path_clearance, std::max(0.5 * margin, 0.001));
+    // Backed off along the approach in small steps when the palm meets the shape's top.
+    for (int k = 0; k <= 4; ++k) {
+      const Eigen::Vector3d tcp = g.p_W_tcp - g.R_WG.col(0) * (0.004 * k);
+      int between = 0;
+      const internal::Reject r = search.CheckPose(
+          cloud, ctx, tcp, g.R_WG, params.output.pregrasp_distance, shape, clearance, &between);
+      if (r == internal::Reject::kNone) {
+        internal::HandCandidate c;
+        c.R_WG = g.R_WG;
+        c.p_W_tcp = tcp;
+        c.width = g.width;
+        c.points_between = between;
+        c.antipodal = 1.0;  // by the model: the closing axis is a symmetry axis of the shape
+        const double room = std::min(1.0, margin / 0.02);
+        c.score = std::min(1.0, 0.6 * g.preference + 0.4 * room - 0.02 * k);
+        out->push_back(c);
+        break;
+      }
+      if (r != internal::Reject::kCollision || k == 4) {
+        if (r == internal::Reject::kReach)
+          ++stats->rejected_reach;
+        else if (r == internal::Reject::kFewPoints)
+          ++stats->rejected_few_points;
+        else
+          ++stats->rejected_collision;
+        break;
+      }
+    }
+  }
+  std::stable_sort(out->begin(), out->end(),
+                   [](const auto& a, const auto& b) { return a.score > b.score; });
+  stats->shape_valid = static_cast<int>(out->size());
+  if (out->empty()) *why = "no shape grasp is collision-free and reachable";
+}
+
+// Appends the model-based candidates (up to the grasp count) to the result.
+void EmitShapeGrasps(const std::vector<internal::HandCandidate>& candidates,
+                     const GraspParams& params, GraspResult* result) {
+  for (const internal::HandCandidate& c : candidates) {
+    if (static_cast<int>(result->grasps.size()) >= MaxGrasps(params)) break;
+    Grasp g;
+    g.p_W_tcp = c.p_W_tcp;
+    g.quat_WG = Eigen::Quaterniond(c.R_WG).normalized();
+    if (g.quat_WG.w() < 0) g.quat_WG.coeffs() *= -1.0;
+    g.p_W_pregrasp = c.p_W_tcp - c.R_WG.col(0) * params.output.pregrasp_distance;
+    g.width = c.width;
+    g.score = c.score;
+    g.antipodal_quality = c.antipodal;
+    g.points_between = c.points_between;
+    g.from_shape = true;
+    result->grasps.push_back(g);
+  }
 }
 
 }  // namespace
@@ -205,9 +289,22 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
   const int n = static_cast<int>(s.cloud.points.cols());
   stats.filtered_points = n;
   stats.min_object_width = SilhouetteWidth(s.cloud.points, p_W_camera);
+
+  internal::SearchContext ctx;
+  ctx.hand = &hand_;
+  ctx.params = &params;
+  ctx.p_W_camera = p_W_camera;
+  ctx.p_W_robot = p_W_robot;
+  std::string shape_why;
+  ShapeCandidates(s.search, s.cloud, ctx, hand_, params, &s.shape_poses, &s.shape_candidates,
+                  &stats, &shape_why);
+  const bool have_shape_grasps = !s.shape_candidates.empty();
+
   // A box seen across its diagonal looks wider than its faces are apart: allow a margin.
-  if (params.checks.refuse_wide_silhouette &&
-      stats.min_object_width > hand_.stroke + params.checks.wide_silhouette_margin) {
+  if (have_shape_grasps) {
+    // The fitted shape decided; the view-only candidates below only add fallbacks.
+  } else if (params.checks.refuse_wide_silhouette &&
+             stats.min_object_width > hand_.stroke + params.checks.wide_silhouette_margin) {
     char text[160];
     std::snprintf(text, sizeof(text), "object wider than the stroke (%.3f m > %.3f m)",
                   stats.min_object_width, hand_.stroke);
@@ -243,7 +340,7 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
                                 cp.normal_rotations, i) *
                        deg;
       const Eigen::Vector3d approach = Eigen::AngleAxisd(a, f.axis) * (-f.normal);
-      s.orientations.push_back({f.point, FromApproachClosing(approach, f.axis.cross(approach))});
+      s.orientations.push_back({f.point, internal::GripperFrame(approach, f.axis.cross(approach))});
     }
     // Face family: close along the normal (fingers on this face and the one opposite it);
     // approaches in the plane normal to it, starting from the most downward one.
@@ -256,18 +353,13 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
           Linspace(-cp.max_face_approach_deg, cp.max_face_approach_deg, cp.face_approaches, i) *
           deg;
       const Eigen::Vector3d approach = std::cos(a) * u + std::sin(a) * v;
-      s.orientations.push_back({f.point, FromApproachClosing(approach, f.normal)});
+      s.orientations.push_back({f.point, internal::GripperFrame(approach, f.normal)});
     }
   }
   t.candidates_ms = MsSince(phase);
 
   // Hand search over every orientation.
   phase = Clock::now();
-  internal::SearchContext ctx;
-  ctx.hand = &hand_;
-  ctx.params = &params;
-  ctx.p_W_camera = p_W_camera;
-  ctx.p_W_robot = p_W_robot;
   const int num_slides =
       static_cast<int>(std::floor((cp.slide_max - cp.slide_min) / cp.slide_step + 1e-9)) + 1;
   s.candidates.clear();
@@ -303,6 +395,12 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
   stats.valid_hands = static_cast<int>(s.candidates.size());
   t.scoring_ms = MsSince(phase);
 
+  if (s.candidates.empty() && have_shape_grasps) {
+    EmitShapeGrasps(s.shape_candidates, params, result);
+    t.refine_ms = 0;
+    result->success = true;
+    return;
+  }
   if (s.candidates.empty()) {
     const double limit = hand_.stroke - 2 * params.checks.width_clearance;
     char text[400];
@@ -331,6 +429,7 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
                   lead, stats.hands_evaluated, stats.rejected_collision, stats.rejected_too_wide,
                   stats.rejected_few_points, stats.rejected_antipodal, stats.rejected_reach);
     result->failure_reason = text;
+    if (!shape_why.empty()) result->failure_reason += "; shape: " + shape_why;
     return;
   }
 
@@ -374,10 +473,10 @@ void GraspGenerator::Run(const std::vector<Eigen::Vector3f>& object_W,
     }
   }
 
-  const int max_grasps =
-      params.max_grasps_override > 0 ? params.max_grasps_override : params.output.max_grasps;
+  const int max_grasps = MaxGrasps(params);
   const double nms_angle = params.output.nms_angle_deg * M_PI / 180.0;
   result->grasps.reserve(max_grasps);
+  EmitShapeGrasps(s.shape_candidates, params, result);
   for (std::size_t i = 0; i < s.candidates.size(); ++i) {
     if (static_cast<int>(result->grasps.size()) >= max_grasps) break;
     const internal::HandCandidate& c = s.candidates[i];

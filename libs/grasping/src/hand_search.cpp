@@ -16,6 +16,99 @@ double LowestZ(const Eigen::Matrix3d& R, const Eigen::Vector3d& o, const Eigen::
 
 }  // namespace
 
+bool ApproachReachable(const Eigen::Vector3d& approach, const Eigen::Vector3d& p_W_object,
+                       const Eigen::Vector3d& p_W_robot, const CheckParams& checks) {
+  if (approach.z() > checks.max_approach_up) return false;
+  Eigen::Vector3d away = p_W_object - p_W_robot;
+  away.z() = 0;
+  return away.norm() <= 1e-6 || approach.dot(away.normalized()) >= checks.min_approach_away;
+}
+
+Reject HandSearch::CheckPose(const ProcessedCloud& cloud, const SearchContext& ctx,
+                             const Eigen::Vector3d& p_W_tcp, const Eigen::Matrix3d& R_WG,
+                             double sweep, const FittedShape& shape, double shape_clearance,
+                             int* points_between) {
+  const HandGeometry& hand = *ctx.hand;
+  const CheckParams& checks = ctx.params->checks;
+  const GroundParams& ground = ctx.params->ground;
+  *points_between = 0;
+  const Eigen::Vector3d approach = R_WG.col(0);
+  if (!ApproachReachable(approach, shape.centre, ctx.p_W_robot, checks)) return Reject::kReach;
+
+  const double half_width = hand.finger_half_width;
+  const double half_stroke = 0.5 * hand.stroke;
+  const double finger_outer = half_stroke + hand.finger_thickness;
+  const double clearance = checks.palm_clearance;
+  // A point at G x collides with a part spanning [x_min, x_max] at the slides s with
+  // x - s in that span; the path covers the slides [-sweep, 0].
+  auto on_path = [&](double x, double x_min, double x_max) {
+    return x - x_max <= 0.0 && x - x_min >= -sweep;
+  };
+  auto hits = [&](const Eigen::Vector3d& q) {
+    const double ay = std::abs(q.y()), az = std::abs(q.z());
+    if (az <= half_width && ay >= half_stroke && ay <= finger_outer &&
+        on_path(q.x(), hand.finger_x_min, hand.finger_x_max))
+      return true;
+    return ay <= hand.palm_half_y + clearance && az <= hand.palm_half_z + clearance &&
+           on_path(q.x(), hand.palm_x_min, hand.palm_x_max + clearance);
+  };
+  const Eigen::Matrix3d Rt = R_WG.transpose();
+  for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
+    const Eigen::Vector3d q = Rt * (cloud.points.col(i).cast<double>() - p_W_tcp);
+    if (hits(q)) return Reject::kCollision;
+    if (std::abs(q.z()) <= half_width && std::abs(q.y()) < half_stroke && q.x() >= hand.pad_x_min &&
+        q.x() <= hand.pad_x_max)
+      ++*points_between;
+  }
+  for (Eigen::Index i = 0; i < cloud.obstacles.cols(); ++i)
+    if (hits(Rt * (cloud.obstacles.col(i).cast<double>() - p_W_tcp))) return Reject::kCollision;
+
+  // Ground and support: the lowest corner of the fingers and palm over the path (linear in s).
+  const double fy = half_stroke + 0.5 * hand.finger_thickness;
+  const Eigen::Vector3d finger_half(0.5 * (hand.finger_x_max - hand.finger_x_min),
+                                    0.5 * hand.finger_thickness, half_width);
+  const double finger_cx = 0.5 * (hand.finger_x_max + hand.finger_x_min);
+  const Eigen::Vector3d palm_half(0.5 * (hand.palm_x_max - hand.palm_x_min), hand.palm_half_y,
+                                  hand.palm_half_z);
+  const double palm_cx = 0.5 * (hand.palm_x_max + hand.palm_x_min);
+  const double lowest = std::min({LowestZ(R_WG, p_W_tcp, {finger_cx, fy, 0}, finger_half),
+                                  LowestZ(R_WG, p_W_tcp, {finger_cx, -fy, 0}, finger_half),
+                                  LowestZ(R_WG, p_W_tcp, {palm_cx, 0, 0}, palm_half)});
+  const double lowest_on_path = lowest + std::min(0.0, -sweep * approach.z());
+  const double floor =
+      std::max(ground.enabled ? ground.height : -1e9, shape.support_z) + ground.hand_margin;
+  if (lowest_on_path < floor) return Reject::kCollision;
+
+  // The whole shape, hidden half included: sample the fingers' and the palm's boxes.
+  const double step = 0.01;
+  const int slides = std::max(1, static_cast<int>(std::ceil(sweep / step))) + 1;
+  for (int k = 0; k < slides; ++k) {
+    const double s = -sweep + sweep * k / std::max(1, slides - 1);
+    for (int side = -1; side <= 1; side += 2) {
+      for (int ix = 0; ix <= 4; ++ix) {
+        for (int iy = 0; iy <= 1; ++iy) {
+          for (int iz = -1; iz <= 1; ++iz) {
+            const Eigen::Vector3d q(
+                s + hand.finger_x_min + (hand.finger_x_max - hand.finger_x_min) * ix / 4.0,
+                side * (half_stroke + hand.finger_thickness * iy), iz * half_width);
+            if (shape.SignedDistance(p_W_tcp + R_WG * q) < shape_clearance)
+              return Reject::kCollision;
+          }
+        }
+      }
+    }
+    for (int iy = -2; iy <= 2; ++iy) {
+      for (int iz = -2; iz <= 2; ++iz) {
+        const Eigen::Vector3d q(s + hand.palm_x_max, hand.palm_half_y * iy / 2.0,
+                                hand.palm_half_z * iz / 2.0);
+        if (shape.SignedDistance(p_W_tcp + R_WG * q) < shape_clearance) return Reject::kCollision;
+      }
+    }
+  }
+  if (*points_between < checks.min_points_between) return Reject::kFewPoints;
+  return Reject::kNone;
+}
+
 Reject HandSearch::Evaluate(const ProcessedCloud& cloud, const SearchContext& ctx,
                             const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WG,
                             double slide_min, double slide_step, int num_slides, HandCandidate* out,
@@ -27,11 +120,9 @@ Reject HandSearch::Evaluate(const ProcessedCloud& cloud, const SearchContext& ct
 
   // Reach first: it depends on the orientation only.
   const Eigen::Vector3d approach = R_WG.col(0);
-  if (approach.z() > checks.max_approach_up) return Reject::kReach;
+  if (!ApproachReachable(approach, origin, ctx.p_W_robot, checks)) return Reject::kReach;
   Eigen::Vector3d away = origin - ctx.p_W_robot;
   away.z() = 0;
-  if (away.norm() > 1e-6 && approach.dot(away.normalized()) < checks.min_approach_away)
-    return Reject::kReach;
 
   // Points in G (before re-centring and sliding).
   const Eigen::Matrix3f Rt = R_WG.transpose().cast<float>();

@@ -6,6 +6,7 @@
 
 #include "cloud_processing.hpp"
 #include "quadsag/grasping/params.hpp"
+#include "shape_fit.hpp"
 
 namespace quadsag::grasping::internal {
 
@@ -34,6 +35,11 @@ struct HandCandidate {
 
 enum class Reject { kNone, kReach, kTooWide, kCollision, kFewPoints, kAntipodal };
 
+// Whether an approach direction is one the arm can take from the robot's side (not from below,
+// not back towards the robot).
+bool ApproachReachable(const Eigen::Vector3d& approach_W, const Eigen::Vector3d& p_W_object,
+                       const Eigen::Vector3d& p_W_robot, const CheckParams& checks);
+
 class HandSearch {
  public:
   // Evaluates the hand with rotation R_WG whose tool centre point starts at `origin`, is
@@ -44,6 +50,15 @@ class HandSearch {
                   const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WG, double slide_min,
                   double slide_step, int num_slides, HandCandidate* out, double* width_estimate,
                   std::vector<Contact>* contacts = nullptr);
+
+  // One hand pose placed on a fitted shape, checked along its whole final path: from `sweep`
+  // back along the approach (the pre-grasp) to the pose, no finger or palm may touch a cloud
+  // or obstacle point, the ground or the support below the shape, or come closer than
+  // `shape_clearance` to the shape itself. *points_between counts the cloud points between the
+  // pads at the pose (the hand is really on the object).
+  Reject CheckPose(const ProcessedCloud& cloud, const SearchContext& ctx,
+                   const Eigen::Vector3d& p_W_tcp, const Eigen::Matrix3d& R_WG, double sweep,
+                   const FittedShape& shape, double shape_clearance, int* points_between);
 
  private:
   // Contacts and antipodal quality at one slide (local_obj_ already in the re-centred G).

@@ -71,7 +71,27 @@ bool HandGeometry::IsValid(std::string* error) const {
   return true;
 }
 
+bool ShapeKindFromString(const std::string& name, ShapeKind* kind) {
+  if (name == "sphere")
+    *kind = ShapeKind::kSphere;
+  else if (name == "cylinder")
+    *kind = ShapeKind::kCylinder;
+  else if (name == "box")
+    *kind = ShapeKind::kBox;
+  else
+    return false;
+  return true;
+}
+
 bool GraspParams::IsValid(std::string* error) const {
+  for (const auto& [cls, shape] : shapes.class_shapes) {
+    ShapeKind k;
+    if (!ShapeKindFromString(shape, &k))
+      return Fail(error, "shapes.class_shapes." + cls + ": '" + shape +
+                             "' is not one of sphere, cylinder, box");
+  }
+  if (shapes.min_size >= shapes.max_size)
+    return Fail(error, "shapes.min_size must be below shapes.max_size");
   if (!(candidates.slide_min <= candidates.slide_max))
     return Fail(error, "candidates.slide_min must not exceed slide_max");
   const double slides = (candidates.slide_max - candidates.slide_min) / candidates.slide_step + 1.0;

@@ -2,6 +2,7 @@
 // Parameters of the grasp generator (configs/perception/grasp_generator.yaml) and the gripper
 // geometry it checks against (configs/robot/gripper.yaml through quadsag::model).
 #include <Eigen/Core>
+#include <map>
 #include <string>
 
 #include "quadsag/config/yaml_reader.hpp"
@@ -183,6 +184,53 @@ struct OutputParams {
   }
 };
 
+// Primitive shapes the generator fits to a known class (shape_fit.hpp).
+enum class ShapeKind { kSphere, kCylinder, kBox };
+// "sphere", "cylinder", "box"; false for anything else.
+bool ShapeKindFromString(const std::string& name, ShapeKind* kind);
+
+// Model-based grasps: for a class with a known shape, the shape is fitted to the view and the
+// grasps are placed on the whole shape (closing through its centre, along a box's face normals,
+// the hand's path checked against the hidden half too). They rank above the view-only
+// candidates; a class without a shape, or a fit that fails, gets the view-only ones alone.
+struct ShapeParams {
+  std::map<std::string, std::string> class_shapes;  // class name -> sphere | cylinder | box
+  double max_rms = 0.006;        // m, fit residual above which the fit is refused
+  double min_size = 0.01;        // m, smallest radius or half extent accepted
+  double max_size = 0.20;        // m, largest
+  double support_layer = 0.02;   // m: two upward layers this far apart: the lower one is a table
+  double grip_depth = 0.03;      // m below a top face to the tool centre for top-down grasps
+  double side_height = 0.6;      // side grasps of a standing cylinder, fraction of its height
+  double tip_clearance = 0.012;  // m, finger tips above the support at the grasp
+  double path_clearance =
+      0.008;  // m, the hand's path (pre-grasp to grasp) clears the shape by this
+  // m each side between the shape and the open fingers (the fitted shape's width is known,
+  // so less than the view-only checks.width_clearance); a sphere wider than the stroke minus
+  // this is closed on the chord that fits, just above its centre.
+  double width_clearance = 0.0025;
+  int yaw_steps = 3;  // approach azimuths per family, spread over +-max_yaw_offset_deg
+  double max_yaw_offset_deg = 35;
+  int tilt_steps = 3;  // tilts from vertical (top-down) towards the robot, 0..max_tilt
+  double max_tilt_deg = 40;
+  template <class A>
+  void Serialize(A* a) {
+    a->VisitOptional("class_shapes", &class_shapes);
+    a->VisitOptional("max_rms", &max_rms, config::Bounds{1e-4, 0.1});
+    a->VisitOptional("min_size", &min_size, config::Bounds{1e-3, 1.0});
+    a->VisitOptional("max_size", &max_size, config::Bounds{1e-3, 2.0});
+    a->VisitOptional("support_layer", &support_layer, config::Bounds{1e-3, 0.5});
+    a->VisitOptional("grip_depth", &grip_depth, config::Bounds{0.0, 0.2});
+    a->VisitOptional("side_height", &side_height, config::Bounds{0.1, 0.9});
+    a->VisitOptional("tip_clearance", &tip_clearance, config::Bounds{0.0, 0.1});
+    a->VisitOptional("path_clearance", &path_clearance, config::Bounds{0.0, 0.1});
+    a->VisitOptional("width_clearance", &width_clearance, config::Bounds{0.0, 0.05});
+    a->VisitOptional("yaw_steps", &yaw_steps, config::Bounds{1, 32});
+    a->VisitOptional("max_yaw_offset_deg", &max_yaw_offset_deg, config::Bounds{0.0, 90.0});
+    a->VisitOptional("tilt_steps", &tilt_steps, config::Bounds{1, 32});
+    a->VisitOptional("max_tilt_deg", &max_tilt_deg, config::Bounds{0.0, 80.0});
+  }
+};
+
 struct GraspParams {
   CropParams crop;
   GroundParams ground;
@@ -196,9 +244,12 @@ struct GraspParams {
   bool has_robot_position = false;
   Eigen::Vector3d p_W_robot = Eigen::Vector3d::Zero();
   int max_grasps_override = 0;  // > 0: replaces output.max_grasps for this request
+  std::string target_class;     // per request: selects the shape of shapes.class_shapes
+  ShapeParams shapes;
 
   template <class A>
   void Serialize(A* a) {
+    a->VisitOptional("shapes", &shapes);
     a->Visit("crop", &crop);
     a->Visit("ground", &ground);
     a->Visit("filter", &filter);

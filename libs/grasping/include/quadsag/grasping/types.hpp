@@ -28,7 +28,8 @@ struct Grasp {
   // Diagnostics.
   double antipodal_quality = 0;  // in [0, 1]
   int points_between = 0;
-  bool refined = false;  // pose adjusted by the Ceres refinement
+  bool refined = false;     // pose adjusted by the Ceres refinement
+  bool from_shape = false;  // placed on the fitted shape of the class (model-based)
 
   Eigen::Vector3d approach_W() const { return quat_WG * Eigen::Vector3d::UnitX(); }
   Eigen::Vector3d closing_W() const { return quat_WG * Eigen::Vector3d::UnitY(); }
@@ -68,6 +69,12 @@ struct GraspStats {
   int rejected_antipodal = 0;
   int rejected_reach = 0;
   int valid_hands = 0;
+  bool shape_fitted = false;  // the class's shape was fitted (model-based grasps)
+  double shape_rms = 0;       // m, its residual
+  Eigen::Vector3d shape_centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d shape_half_extents = Eigen::Vector3d::Zero();
+  int shape_poses = 0;          // poses placed on the shape
+  int shape_valid = 0;          // ... that passed the path, collision and reach checks
   double robust_depth = 0;      // m, along the optical axis
   double min_object_width = 0;  // m, narrowest visible extent of the object (0 if unknown)
 };
