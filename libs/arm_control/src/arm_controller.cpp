@@ -278,9 +278,11 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
       grasp_pose_.Start(X_W_tool,
                         Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
                                         sag.grasp.p_W_pregrasp[2]),
-                        X_WG);
+                        X_WG, /*settle_at_pregrasp=*/true);
       grasp_started_for_ = p_W_grasp;
     }
+    grasp_pose_.Settle(X_W_tool, k.pregrasp_position_tolerance, k.pregrasp_orientation_tolerance,
+                       k.pregrasp_max_wait, dt);
     Eigen::Vector3d v_W_des;
     const Eigen::Isometry3d X_W_des = grasp_pose_.Step(k.grasp_speed, dt, &v_W_des);
     grasp_pose_.UpdateReached(X_W_tool, k.grasp_position_tolerance, k.grasp_orientation_tolerance);

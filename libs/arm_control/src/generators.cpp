@@ -156,11 +156,14 @@ Eigen::Matrix3d ToolRotationFromGrasp(const Eigen::Matrix3d& R_WG) {
 
 void GraspPoseGenerator::Start(const Eigen::Isometry3d& X_W_start,
                                const Eigen::Vector3d& p_W_pregrasp,
-                               const Eigen::Isometry3d& X_W_grasp) {
+                               const Eigen::Isometry3d& X_W_grasp, bool settle_at_pregrasp) {
   start_ = X_W_start;
   pregrasp_ = p_W_pregrasp;
   grasp_ = X_W_grasp;
   s_ = 0;
+  settle_ = settle_at_pregrasp;
+  waiting_ = false;
+  waited_ = 0;
   reached_ = false;
 }
 
@@ -170,7 +173,13 @@ Eigen::Isometry3d GraspPoseGenerator::Step(double speed, double dt, Eigen::Vecto
   const Eigen::Vector3d b = first_leg ? pregrasp_ : grasp_.translation();
   const double length = (b - a).norm();
   const double leg_speed = first_leg ? speed : 0.5 * speed;  // slower for the last bit
-  if (s_ < 2.0) s_ = length < 1e-6 ? std::floor(s_) + 1.0 : s_ + leg_speed * dt / length;
+  if (!waiting_ && s_ < 2.0) {
+    s_ = length < 1e-6 ? std::floor(s_) + 1.0 : s_ + leg_speed * dt / length;
+    if (first_leg && s_ >= 1.0 && settle_) {
+      s_ = 1.0;
+      waiting_ = true;
+    }
+  }
   s_ = std::min(s_, 2.0);
   const double u = s_ < 1.0 ? s_ : s_ - 1.0;
   const Eigen::Vector3d a2 = s_ < 1.0 ? start_.translation() : pregrasp_;
@@ -178,13 +187,23 @@ Eigen::Isometry3d GraspPoseGenerator::Step(double speed, double dt, Eigen::Vecto
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = a2 + u * (b2 - a2);
   const Eigen::Quaterniond q0(start_.linear()), q1(grasp_.linear());
-  X.linear() = q0.slerp(std::min(s_, 1.0), q1).toRotationMatrix();
+  X.linear() = q0.slerp(std::min(s_ / 0.7, 1.0), q1).toRotationMatrix();
   if (v_W_des != nullptr) {
     const double l2 = (b2 - a2).norm();
-    *v_W_des = (s_ >= 2.0 || l2 < 1e-6) ? Eigen::Vector3d::Zero()
-                                        : Eigen::Vector3d((b2 - a2) / l2 * leg_speed);
+    *v_W_des = (waiting_ || s_ >= 2.0 || l2 < 1e-6) ? Eigen::Vector3d::Zero()
+                                                    : Eigen::Vector3d((b2 - a2) / l2 * leg_speed);
   }
   return X;
+}
+
+void GraspPoseGenerator::Settle(const Eigen::Isometry3d& X_W_tool, double position_tolerance,
+                                double orientation_tolerance, double max_wait, double dt) {
+  if (!waiting_) return;
+  waited_ += dt;
+  const bool there =
+      (X_W_tool.translation() - pregrasp_).norm() <= position_tolerance &&
+      OrientationError(grasp_.linear(), X_W_tool.linear()).norm() <= orientation_tolerance;
+  if (there || waited_ >= max_wait) waiting_ = false;
 }
 
 void GraspPoseGenerator::UpdateReached(const Eigen::Isometry3d& X_W_tool, double position_tolerance,

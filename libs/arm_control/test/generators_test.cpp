@@ -170,6 +170,44 @@ TEST(GraspPoseGenerator, StraightLineToThePreGraspThenTheGrasp) {
   EXPECT_TRUE(g.reached());
 }
 
+TEST(GraspPoseGenerator, WithSettlingTheFinalApproachWaitsForTheToolAtThePreGrasp) {
+  GraspPoseGenerator g;
+  Isometry3d grasp = Isometry3d::Identity();
+  grasp.translation() = Vector3d(0.2, 0, 0);
+  g.Start(Isometry3d::Identity(), Vector3d(0.1, 0, 0), grasp, /*settle_at_pregrasp=*/true);
+  Vector3d v;
+  Isometry3d X;
+  for (int k = 0; k < 12; ++k) X = g.Step(0.1, 0.1, &v);
+  ASSERT_TRUE(g.waiting());
+  EXPECT_NEAR(X.translation().x(), 0.1, 1e-9);
+  EXPECT_TRUE(v.isZero());
+  // The tool lags 3 cm behind: the reference stays at the pre-grasp ...
+  Isometry3d tool = Isometry3d::Identity();
+  tool.translation() = Vector3d(0.07, 0, 0);
+  for (int k = 0; k < 10; ++k) {
+    g.Settle(tool, 0.012, 0.1, 2.0, 0.1);
+    X = g.Step(0.1, 0.1, &v);
+  }
+  EXPECT_TRUE(g.waiting());
+  EXPECT_NEAR(X.translation().x(), 0.1, 1e-9);
+  // ... until it arrives; then the approach goes on.
+  tool.translation() = Vector3d(0.095, 0, 0);
+  g.Settle(tool, 0.012, 0.1, 2.0, 0.1);
+  EXPECT_FALSE(g.waiting());
+  X = g.Step(0.1, 0.1, &v);
+  EXPECT_GT(X.translation().x(), 0.1);
+  // A tool that never arrives releases the approach after max_wait.
+  g.Start(Isometry3d::Identity(), Vector3d(0.1, 0, 0), grasp, true);
+  for (int k = 0; k < 12; ++k) X = g.Step(0.1, 0.1, &v);
+  tool.translation() = Vector3d(0.0, 0, 0);
+  int ticks = 0;
+  while (g.waiting() && ticks < 100) {
+    g.Settle(tool, 0.012, 0.1, 2.0, 0.1);
+    ++ticks;
+  }
+  EXPECT_EQ(ticks, 20);
+}
+
 TEST(GraspPoseGenerator, ToolRotationFromTheGripperFrame) {
   const Matrix3d R = ToolRotationFromGrasp(Matrix3d::Identity());
   EXPECT_TRUE(R.col(2).isApprox(Vector3d(1, 0, 0)));  // flange z = approach

@@ -86,6 +86,11 @@ struct ArmControlConfig {
   double grasp_speed = 0.08;          // m/s along the approach line
   double grasp_position_tolerance = 0.015;
   double grasp_orientation_tolerance = 0.08;
+  // The final approach starts once the tool is this close to the pre-grasp pose (or after
+  // pregrasp_max_wait s): it starts straight, not from wherever the impedance lag left it.
+  double pregrasp_position_tolerance = 0.012;    // m
+  double pregrasp_orientation_tolerance = 0.10;  // rad
+  double pregrasp_max_wait = 2.0;                // s
 
   // ---- base reference generators
   double maintain_kp = 1.0;          // 1/s, position and yaw hold
@@ -167,6 +172,10 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("grasp_speed", &grasp_speed, Bounds{1e-3, 1.0});
   a->VisitOptional("grasp_position_tolerance", &grasp_position_tolerance, Bounds{1e-4, 0.2});
   a->VisitOptional("grasp_orientation_tolerance", &grasp_orientation_tolerance, Bounds{1e-4, 1.0});
+  a->VisitOptional("pregrasp_position_tolerance", &pregrasp_position_tolerance, Bounds{1e-4, 0.2});
+  a->VisitOptional("pregrasp_orientation_tolerance", &pregrasp_orientation_tolerance,
+                   Bounds{1e-4, 1.0});
+  a->VisitOptional("pregrasp_max_wait", &pregrasp_max_wait, Bounds{0.0, 30.0});
   a->VisitOptional("maintain_kp", &maintain_kp, Bounds{0.0, 20.0});
   a->VisitOptional("yaw_kp", &yaw_kp, Bounds{0.0, 20.0});
   a->VisitOptional("max_yaw_rate", &max_yaw_rate, Bounds{0.0, 3.0});

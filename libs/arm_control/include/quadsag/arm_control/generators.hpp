@@ -122,18 +122,26 @@ bool PostureReached(const Eigen::Matrix<double, 7, 1>& q, const Eigen::Matrix<do
                     double speed_tolerance);
 
 // ARM_GRASP_POSE: tool-centre trajectory in W, a straight line from the start to the pre-grasp
-// (orientation slerped to the grasp's), then to the grasp.
+// (orientation slerped to the grasp's over the first 70 % of it, so the hand arrives turned),
+// then to the grasp at half speed. With settling on, the final approach waits at the pre-grasp
+// until the tool is there (Settle()): an impedance-tracked tool lags its reference, and
+// starting the approach from behind cuts the corner into the object.
 class GraspPoseGenerator {
  public:
   void Start(const Eigen::Isometry3d& X_W_start, const Eigen::Vector3d& p_W_pregrasp,
-             const Eigen::Isometry3d& X_W_grasp);
+             const Eigen::Isometry3d& X_W_grasp, bool settle_at_pregrasp = false);
   // Advances along the path (speed m/s) and returns the desired tool-centre pose in W and its
   // linear velocity.
   Eigen::Isometry3d Step(double speed, double dt, Eigen::Vector3d* v_W_des);
+  // While waiting at the pre-grasp: releases the final approach once the tool is within the
+  // tolerances of the pre-grasp pose, or after max_wait s.
+  void Settle(const Eigen::Isometry3d& X_W_tool, double position_tolerance,
+              double orientation_tolerance, double max_wait, double dt);
   void UpdateReached(const Eigen::Isometry3d& X_W_tool, double position_tolerance,
                      double orientation_tolerance);
   bool reached() const { return reached_; }
   bool at_pregrasp() const { return s_ >= 1.0; }
+  bool waiting() const { return waiting_; }
   Eigen::Vector3d p_W_grasp() const { return grasp_.translation(); }
 
  private:
@@ -141,6 +149,9 @@ class GraspPoseGenerator {
   Eigen::Isometry3d grasp_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d pregrasp_ = Eigen::Vector3d::Zero();
   double s_ = 0;  // 0..1 start -> pre-grasp, 1..2 pre-grasp -> grasp
+  bool settle_ = false;
+  bool waiting_ = false;
+  double waited_ = 0;
   bool reached_ = false;
 };
 
