@@ -96,6 +96,11 @@ void DetectorNode::OnFrame(const camera_frame_t& frame) {
   in.p_WC = Eigen::Vector3d(frame.p_WC[0], frame.p_WC[1], frame.p_WC[2]);
   in.quat_WC =
       Eigen::Quaterniond(frame.quat_WC[0], frame.quat_WC[1], frame.quat_WC[2], frame.quat_WC[3]);
+  // Ranges from the base, so the nearest object of the class is the robot's, not the wrist's.
+  in.has_base_pose = true;
+  in.p_BC = Eigen::Vector3d(frame.p_BC[0], frame.p_BC[1], frame.p_BC[2]);
+  in.quat_BC =
+      Eigen::Quaterniond(frame.quat_BC[0], frame.quat_BC[1], frame.quat_BC[2], frame.quat_BC[3]);
   if (!pipeline_->Process(in, &result_, &why_)) {
     ++processing_errors_;
     last_reject_reason_ = why_;

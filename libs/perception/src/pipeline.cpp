@@ -35,7 +35,35 @@ bool DetectionPipeline::Process(const FrameInput& frame, FrameResult* result, st
   const bool detected = color_ ? color_->Detect(frame.color, &result->detections, error)
                                : yolo_->Detect(frame.color, &result->detections, error);
   if (!detected) return false;
-  result->track = tracker_.Update(result->detections);
+  // Every detection of the target class is located, so the tracker can take the nearest.
+  const std::size_t n = result->detections.size();
+  result->ranges.assign(n, -1.0);
+  depths_.assign(n, 0.0);
+  points_C_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Detection& d = result->detections[i];
+    if (d.class_name != tracker_.target_class()) continue;
+    const auto depth = depth_.Estimate(frame.depth, frame.depth_intrinsics, frame.color_intrinsics,
+                                       d, frame.depth_min, frame.depth_max);
+    if (!depth) continue;
+    // The box centre, not the blob centroid: it is what IBVS servoes and what the box core
+    // around it measures.
+    const double u = 0.5 * (d.x_min + d.x_max);
+    const double v = 0.5 * (d.y_min + d.y_max);
+    Eigen::Vector3d p_C = BackProject(frame.color_intrinsics, u, v, depth->depth);
+    // The camera sees the near surface; push the point along the ray to the object's centre by
+    // the class's configured half-thickness (0 when unknown).
+    const auto offset = config_.depth.surface_to_centre.find(d.class_name);
+    if (offset != config_.depth.surface_to_centre.end() && p_C.norm() > 0)
+      p_C += offset->second * p_C.normalized();
+    depths_[i] = depth->depth;
+    points_C_[i] = p_C;
+    // Horizontal distance from the base: what the robot walks; from the camera without B.
+    result->ranges[i] = frame.has_base_pose
+                            ? (frame.p_BC + frame.quat_BC.normalized() * p_C).head<2>().norm()
+                            : p_C.norm();
+  }
+  result->track = tracker_.Update(result->detections, result->ranges);
   result->target_3d_valid = false;
   result->target_depth = 0;
   result->target_center_norm.setZero();
@@ -43,23 +71,15 @@ bool DetectionPipeline::Process(const FrameInput& frame, FrameResult* result, st
   result->p_W_target.setZero();
   if (!result->track.seen) return true;
 
-  const Detection& target = result->detections[result->track.index];
-  // The box centre, not the blob centroid: it is what IBVS servoes and what the box core
-  // around it measures.
-  const double u = 0.5 * (target.x_min + target.x_max);
-  const double v = 0.5 * (target.y_min + target.y_max);
-  result->target_center_norm = NormalisedCoordinates(frame.color_intrinsics, u, v);
-  const auto depth = depth_.Estimate(frame.depth, frame.depth_intrinsics, frame.color_intrinsics,
-                                     target, frame.depth_min, frame.depth_max);
-  if (!depth) return true;
+  const auto i = static_cast<std::size_t>(result->track.index);
+  const Detection& target = result->detections[i];
+  result->target_center_norm =
+      NormalisedCoordinates(frame.color_intrinsics, 0.5 * (target.x_min + target.x_max),
+                            0.5 * (target.y_min + target.y_max));
+  if (depths_[i] <= 0) return true;
   result->target_3d_valid = true;
-  result->target_depth = depth->depth;
-  result->p_C_target = BackProject(frame.color_intrinsics, u, v, depth->depth);
-  // The camera sees the near surface; push the point along the ray to the object's centre by
-  // the class's configured half-thickness (0 when unknown).
-  const auto offset = config_.depth.surface_to_centre.find(target.class_name);
-  if (offset != config_.depth.surface_to_centre.end() && result->p_C_target.norm() > 0)
-    result->p_C_target += offset->second * result->p_C_target.normalized();
+  result->target_depth = depths_[i];
+  result->p_C_target = points_C_[i];
   result->p_W_target = CameraToWorld(frame.p_WC, frame.quat_WC, result->p_C_target);
   return true;
 }

@@ -17,13 +17,42 @@ void TargetTracker::SetTargetClass(const std::string& target_class) {
 void TargetTracker::Reset() {
   tracking_ = false;
   frames_since_seen_ = 0;
+  last_range_ = -1;
 }
 
 namespace {
 double BoxArea(const Detection& d) {
   return (d.x_max - d.x_min) * (d.y_max - d.y_min);
 }
+
+// -1 for an unknown range.
+double RangeOf(std::span<const double> ranges, int i) {
+  if (i < 0 || i >= static_cast<int>(ranges.size())) return -1;
+  const double r = ranges[static_cast<std::size_t>(i)];
+  return std::isfinite(r) && r > 0 ? r : -1;
+}
 }  // namespace
+
+int TargetTracker::NearestInRange(const std::vector<Detection>& detections,
+                                  std::span<const double> ranges) const {
+  int best = -1;
+  double best_range = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < static_cast<int>(detections.size()); ++i) {
+    if (detections[i].class_name != target_class_) continue;
+    const double r = RangeOf(ranges, i);
+    if (r > 0 && r < best_range) {
+      best = i;
+      best_range = r;
+    }
+  }
+  return best;
+}
+
+void TargetTracker::StartTrack() {
+  tracking_ = true;
+  track_id_ = next_track_id_++;
+  last_range_ = -1;
+}
 
 int TargetTracker::MostConfident(const std::vector<Detection>& detections) const {
   // Confidence saturates (the colour backend's at full_confidence_area_px), so among equally
@@ -62,16 +91,25 @@ int TargetTracker::NearestInGate(const std::vector<Detection>& detections) const
   return best;
 }
 
-TrackResult TargetTracker::Update(const std::vector<Detection>& detections) {
+TrackResult TargetTracker::Update(const std::vector<Detection>& detections,
+                                  std::span<const double> ranges) {
   TrackResult result;
   int index = -1;
+  const int nearest = NearestInRange(detections, ranges);
   if (tracking_) {
     index = NearestInGate(detections);
-    // A much larger box of the class elsewhere: a nearer object came into view; start over on it.
+    // The track's range: this frame's, else the last one (it may be out of view for a moment).
+    const double track_range = RangeOf(ranges, index) > 0 ? RangeOf(ranges, index) : last_range_;
     const int best = MostConfident(detections);
-    if (index >= 0 && best >= 0 && best != index && config_.nearer_area_ratio > 0 &&
-        BoxArea(detections[best]) > config_.nearer_area_ratio * BoxArea(detections[index]) &&
-        detections[best].confidence + 1e-3f >= detections[index].confidence) {
+    if (nearest >= 0 && nearest != index && track_range > 0 &&
+        RangeOf(ranges, nearest) < track_range - config_.nearer_margin) {
+      // Another object of the class nearer in 3D: it is the one to grasp.
+      tracking_ = false;
+    } else if (index >= 0 && best >= 0 && best != index && RangeOf(ranges, index) < 0 &&
+               RangeOf(ranges, best) < 0 && config_.nearer_area_ratio > 0 &&
+               BoxArea(detections[best]) > config_.nearer_area_ratio * BoxArea(detections[index]) &&
+               detections[best].confidence + 1e-3f >= detections[index].confidence) {
+      // Without depth, a much larger box of the class elsewhere stands for a nearer object.
       tracking_ = false;
     }
   }
@@ -82,19 +120,18 @@ TrackResult TargetTracker::Update(const std::vector<Detection>& detections) {
     }
   }
   if (!tracking_) {
-    index = MostConfident(detections);
-    if (index >= 0) {
-      tracking_ = true;
-      track_id_ = next_track_id_++;
-    }
+    index = nearest >= 0 ? nearest : MostConfident(detections);
+    if (index >= 0) StartTrack();
   }
   if (index >= 0) {
     frames_since_seen_ = 0;
     last_u_ = detections[index].center_u;
     last_v_ = detections[index].center_v;
+    if (RangeOf(ranges, index) > 0) last_range_ = RangeOf(ranges, index);
   }
   result.seen = index >= 0;
   result.index = index;
+  result.range = RangeOf(ranges, index);
   result.tracking = tracking_;
   const bool has_track = tracking_ || result.lost_this_frame;
   result.track_id = has_track ? track_id_ : -1;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "quadsag/perception/color_detector.hpp"
+#include "quadsag/perception/pipeline.hpp"
 #include "synthetic.hpp"
 
 namespace quadsag::perception {
@@ -169,6 +170,157 @@ TEST(TargetTrackerTest, WithTheColourDetectorOnSyntheticFrames) {
   ASSERT_TRUE(r3.seen);
   EXPECT_NE(r3.track_id, r1.track_id);
   EXPECT_NEAR(detections[r3.index].x_min, 250, 2);
+}
+
+// Item 7 of issue 16: with depth, the nearest object of the class in 3D is the target.
+Detection Sized(const std::string& name, double u, double v, double half, float confidence) {
+  Detection d = Make(name, u, v, confidence);
+  d.x_min = u - half, d.x_max = u + half, d.y_min = v - 2 * half, d.y_max = v + 2 * half;
+  return d;
+}
+
+TEST(TargetTrackerTest, StartsOnTheNearestInRangeNotTheLargestOrMostConfident) {
+  TargetTracker tracker(Config(), "bottle");
+  // A big, confident far bottle (3.1 m), a small near one (1.6 m) with a less confident box and a
+  // box nearer still (another class does not count).
+  const std::vector<Detection> d = {Sized("bottle", 100, 100, 30, 1.0f),
+                                    Sized("bottle", 300, 120, 8, 0.6f),
+                                    Sized("box", 200, 200, 10, 1.0f)};
+  const std::vector<double> ranges = {3.1, 1.6, 0.9};
+  const auto r = tracker.Update(d, ranges);
+  ASSERT_TRUE(r.seen);
+  EXPECT_EQ(r.index, 1);
+  EXPECT_DOUBLE_EQ(r.range, 1.6);
+  // One without a range does not beat one with a range.
+  TargetTracker other(Config(), "bottle");
+  EXPECT_EQ(other.Update(d, std::vector<double>{3.1, -1, -1}).index, 0);
+}
+
+TEST(TargetTrackerTest, AFartherOneSeenFirstGivesWayToTheNearerOneAndTheNearerOneIsKept) {
+  TargetTracker tracker(Config(50, 3), "bottle");
+  // Only the far one (2.9 m) in view: it is the track for now.
+  const auto first = tracker.Update({Sized("bottle", 200, 60, 10, 1.0f)}, std::vector<double>{2.9});
+  ASSERT_TRUE(first.seen);
+  // The near one (1.7 m) comes into view below it, smaller and less confident than the far one:
+  // the track moves to it at once, with a new id.
+  const auto moved =
+      tracker.Update({Sized("bottle", 202, 60, 14, 1.0f), Sized("bottle", 210, 200, 9, 0.7f)},
+                     std::vector<double>{2.85, 1.7});
+  ASSERT_TRUE(moved.seen);
+  EXPECT_EQ(moved.index, 1);
+  EXPECT_NE(moved.track_id, first.track_id);
+  // Kept while the far one grows 9-fold in area and becomes more confident.
+  for (int i = 0; i < 10; ++i) {
+    const auto r =
+        tracker.Update({Sized("bottle", 204, 60, 30, 1.0f), Sized("bottle", 212 + i, 200, 9, 0.7f)},
+                       std::vector<double>{2.8, 1.7 - 0.02 * i});
+    ASSERT_TRUE(r.seen) << i;
+    EXPECT_EQ(r.index, 1) << i;
+    EXPECT_EQ(r.track_id, moved.track_id) << i;
+  }
+  // The near one out of view for two frames (fewer than lost_after_frames): the far one alone
+  // does not take the track.
+  for (int i = 0; i < 2; ++i) {
+    const auto r = tracker.Update({Sized("bottle", 204, 60, 30, 1.0f)}, std::vector<double>{2.8});
+    EXPECT_FALSE(r.seen) << i;
+    EXPECT_EQ(r.track_id, moved.track_id) << i;
+  }
+  // Back in view: the same track.
+  const auto back =
+      tracker.Update({Sized("bottle", 204, 60, 30, 1.0f), Sized("bottle", 225, 200, 9, 0.7f)},
+                     std::vector<double>{2.8, 1.5});
+  EXPECT_EQ(back.index, 1);
+  EXPECT_EQ(back.track_id, moved.track_id);
+}
+
+TEST(TargetTrackerTest, NearerByLessThanTheMarginDoesNotTakeTheTrack) {
+  TrackerConfig c = Config(50, 3);
+  c.nearer_margin = 0.15;
+  TargetTracker tracker(c, "bottle");
+  ASSERT_TRUE(tracker.Update({Sized("bottle", 100, 100, 10, 1.0f)}, std::vector<double>{2.0}).seen);
+  // 0.10 m nearer: the same object seen twice (a split blob) or noise; the track stays.
+  auto r =
+      tracker.Update({Sized("bottle", 101, 100, 10, 1.0f), Sized("bottle", 300, 100, 10, 1.0f)},
+                     std::vector<double>{2.0, 1.9});
+  EXPECT_EQ(r.index, 0);
+  EXPECT_EQ(r.track_id, 1);
+  // 0.30 m nearer: it takes the track.
+  r = tracker.Update({Sized("bottle", 102, 100, 10, 1.0f), Sized("bottle", 300, 100, 10, 1.0f)},
+                     std::vector<double>{2.0, 1.7});
+  EXPECT_EQ(r.index, 1);
+  EXPECT_EQ(r.track_id, 2);
+}
+
+// The whole detector step on a synthetic RGBD frame: two red bottles, the farther one (3.0 m)
+// larger in the image and seen alone first; ranges come from depth through the camera's pose in
+// the base frame, and the near one (1.4 m) is chosen as soon as it is in the frame.
+TEST(PipelineTest, ChoosesTheNearerOfTwoSameClassObjectsFromDepth) {
+  std::string error;
+  auto pipeline = DetectionPipeline::Create(testing::ProjectConfig(), &error);
+  ASSERT_NE(pipeline, nullptr) << error;
+  const PinholeIntrinsics k{424, 240, 314.625, 314.625, 212.26, 120.86};
+  auto frame = [&](bool with_near, cv::Mat* rgb, std::vector<uint8_t>* depth) {
+    *rgb = testing::Background();
+    depth->assign(static_cast<std::size_t>(k.width) * k.height * 2, 0);
+    auto fill = [&](int x0, int y0, int x1, int y1, uint16_t mm) {
+      testing::DrawRect(rgb, x0, y0, x1, y1, testing::kRed);
+      for (int v = y0; v <= y1; ++v)
+        for (int u = x0; u <= x1; ++u) {
+          const std::size_t i = 2 * (static_cast<std::size_t>(v) * k.width + u);
+          (*depth)[i] = static_cast<uint8_t>(mm & 0xff);
+          (*depth)[i + 1] = static_cast<uint8_t>(mm >> 8);
+        }
+    };
+    fill(60, 40, 130, 150, 3000);                   // far, 71 x 111 px
+    if (with_near) fill(260, 150, 290, 215, 1400);  // near, 31 x 66 px
+  };
+  // Camera 0.45 m ahead of and 0.45 m above B, looking along B's x axis.
+  Eigen::Matrix3d R_BC;
+  R_BC << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  FrameInput in;
+  in.color_intrinsics = k;
+  in.depth_intrinsics = k;
+  in.depth_min = 0.18;
+  in.depth_max = 5;
+  in.has_base_pose = true;
+  in.p_BC = Eigen::Vector3d(0.45, 0, 0.45);
+  in.quat_BC = Eigen::Quaterniond(R_BC);
+  in.p_WC = in.p_BC;  // B at the world origin
+  in.quat_WC = in.quat_BC;
+  // Expected ranges: the box centre back-projected at its depth plus the bottle's offset.
+  const double offset = testing::ProjectConfig().depth.surface_to_centre.at("bottle");
+  auto range_of = [&](double u, double v, double z) {
+    const Eigen::Vector3d p_C = BackProject(k, u, v, z);
+    return (in.p_BC + R_BC * (p_C + offset * p_C.normalized())).head<2>().norm();
+  };
+  cv::Mat rgb;
+  std::vector<uint8_t> depth;
+  FrameResult out;
+  frame(false, &rgb, &depth);
+  in.color = {rgb.data, rgb.cols, rgb.rows, ColorEncoding::kRgb8};
+  in.depth = {depth.data(), k.width, k.height};
+  ASSERT_TRUE(pipeline->Process(in, &out, &error)) << error;
+  ASSERT_TRUE(out.track.seen);
+  const int64_t far_track = out.track.track_id;
+  EXPECT_NEAR(out.track.range, range_of(95, 95, 3.0), 1e-6);
+  EXPECT_NEAR(out.p_W_target.head<2>().norm(), range_of(95, 95, 3.0), 1e-6);
+  for (int i = 0; i < 3; ++i) {
+    frame(true, &rgb, &depth);
+    in.color = {rgb.data, rgb.cols, rgb.rows, ColorEncoding::kRgb8};
+    in.depth = {depth.data(), k.width, k.height};
+    ASSERT_TRUE(pipeline->Process(in, &out, &error)) << error;
+    ASSERT_EQ(out.detections.size(), 2u);
+    ASSERT_TRUE(out.track.seen);
+    const Detection& t = out.detections[static_cast<std::size_t>(out.track.index)];
+    EXPECT_NEAR(t.x_min, 260, 2) << i;
+    EXPECT_NE(out.track.track_id, far_track);
+    ASSERT_TRUE(out.target_3d_valid);
+    EXPECT_NEAR(out.target_depth, 1.4, 1e-6);
+    // Horizontal distances from B of the bottles' centres: 1.91 m and 3.66 m.
+    EXPECT_NEAR(out.track.range, range_of(275, 182.5, 1.4), 1e-6);
+    EXPECT_NEAR(out.ranges[1 - static_cast<std::size_t>(out.track.index)], range_of(95, 95, 3.0),
+                1e-6);
+  }
 }
 
 }  // namespace

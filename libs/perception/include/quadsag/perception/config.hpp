@@ -2,8 +2,8 @@
 // Detector configuration, loaded with quadsag::config (configs/perception/detector.yaml).
 // Hue is in OpenCV units (0..180, i.e. degrees / 2); saturation and value are 0..255.
 #include <array>
-#include <optional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,16 +86,19 @@ struct YoloConfig {
 struct TrackerConfig {
   double gate_px = 60;         // a detection farther than this from the track is another object
   int lost_after_frames = 10;  // frames without a detection in the gate before the track is lost
-  // Another detection of the class with a box this many times larger (and as confident) is a
-  // nearer object: the track moves to it (the nearest object of the class is the one to grasp).
-  // 0 disables the switch.
+  // Without depth for either: another detection of the class with a box this many times larger
+  // (and as confident) is a nearer object, and the track moves to it. 0 disables the switch.
   double nearer_area_ratio = 3.0;
+  // With depth (the range from the robot): another detection of the class nearer than the track
+  // by more than this takes the track; a farther one never does.
+  double nearer_margin = 0.15;  // m
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("gate_px", &gate_px, config::Bounds{1, 1e4});
     a->Visit("lost_after_frames", &lost_after_frames, config::Bounds{1, 10000});
     a->VisitOptional("nearer_area_ratio", &nearer_area_ratio, config::Bounds{0.0, 1e3});
+    a->VisitOptional("nearer_margin", &nearer_margin, config::Bounds{0.0, 10.0});
   }
 };
 

@@ -25,6 +25,11 @@ struct FrameInput {
   double depth_max = 0;
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();
   Eigen::Quaterniond quat_WC = Eigen::Quaterniond::Identity();
+  // Camera in the robot's base frame B (from the joint encoders): ranges are then horizontal
+  // distances from the base; without it, distances from the camera.
+  bool has_base_pose = false;
+  Eigen::Vector3d p_BC = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond quat_BC = Eigen::Quaterniond::Identity();
 };
 
 struct FrameResult {
@@ -35,6 +40,9 @@ struct FrameResult {
   double target_depth = 0;  // m along the optical axis
   Eigen::Vector3d p_C_target = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_W_target = Eigen::Vector3d::Zero();
+  // Per detection: distance from the robot (m) of those of the target class with a valid depth,
+  // -1 otherwise. The tracker takes the nearest.
+  std::vector<double> ranges;
 };
 
 class DetectionPipeline {
@@ -62,6 +70,8 @@ class DetectionPipeline {
   TargetTracker tracker_;
   DepthEstimator depth_;
   std::vector<std::string> class_names_;
+  std::vector<double> depths_;             // per detection, m along the axis (0: none)
+  std::vector<Eigen::Vector3d> points_C_;  // per detection, the object's centre in C
 };
 
 }  // namespace quadsag::perception

@@ -3,7 +3,13 @@
 // the first frame picks the most confident; afterwards the detection whose centre is nearest to
 // the track's last centre, within a gate, continues the track. A track with no detection in its
 // gate for `lost_after_frames` frames is lost, and the next detection starts a new track id.
+//
+// With ranges (each detection's distance from the robot, from depth), the nearest object of the
+// class is the target: a new track starts on the nearest one with a range, and a tracked object
+// gives way to another one nearer by more than `nearer_margin`, never to a farther one, however
+// large, confident or early it was.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,6 +25,7 @@ struct TrackResult {
   int64_t track_id = -1;      // -1 before the first track
   int frames_since_seen = 0;  // 0 when seen in this frame
   bool lost_this_frame = false;
+  double range = -1;  // m, the target's range when seen with one, else -1
 };
 
 class TargetTracker {
@@ -30,13 +37,19 @@ class TargetTracker {
   const std::string& target_class() const { return target_class_; }
   void Reset();
 
-  TrackResult Update(const std::vector<Detection>& detections);
+  // ranges[i]: distance of detections[i] from the robot (m); <= 0 or not finite, or i past the
+  // end: unknown (no valid depth). Empty: image rules only.
+  TrackResult Update(const std::vector<Detection>& detections, std::span<const double> ranges = {});
 
   const TrackerConfig& config() const { return config_; }
 
  private:
   int MostConfident(const std::vector<Detection>& detections) const;
+  // The detection of the class with the smallest known range, -1 when none has one.
+  int NearestInRange(const std::vector<Detection>& detections,
+                     std::span<const double> ranges) const;
   int NearestInGate(const std::vector<Detection>& detections) const;
+  void StartTrack();
 
   TrackerConfig config_;
   std::string target_class_;
@@ -46,6 +59,7 @@ class TargetTracker {
   int frames_since_seen_ = 0;
   double last_u_ = 0;
   double last_v_ = 0;
+  double last_range_ = -1;  // m, the track's last known range (-1: none)
 };
 
 }  // namespace quadsag::perception
