@@ -1,11 +1,15 @@
 // quadsag_supervisor: ticks the SAG behavior tree at 50 Hz on the robot clock.
 //   quadsag_supervisor [--config sag.yaml] [--tree configs/trees/sag.xml] [--target CLASS]
-//              [--grasp-class CLASS] [--lcm-url URL] [--max-ticks N]
+//              [--grasp-class CLASS] [--robot robot.yaml] [--arm-config arm_controller.yaml]
+//              [--no-reach-check] [--lcm-url URL] [--max-ticks N]
+// Grasp candidates the arm cannot execute from the grasp stance (IK with the robot description
+// and the arm controller's stance settings) are dropped before the tree tries them.
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include "grasp_reach_filter.hpp"
 #include "quadsag/config/yaml_reader.hpp"
 #include "supervisor_node.hpp"
 
@@ -16,18 +20,23 @@ void OnSignal(int) {
 }
 
 int Usage(const char* why) {
-  std::fprintf(stderr,
-               "supervisor: %s\nusage: quadsag_supervisor [--config FILE.yaml] [--tree FILE.xml] "
-               "[--target CLASS] [--grasp-class CLASS] [--lcm-url URL] [--max-ticks N]\n",
-               why);
+  std::fprintf(
+      stderr,
+      "supervisor: %s\nusage: quadsag_supervisor [--config FILE.yaml] [--tree FILE.xml] "
+      "[--target CLASS] [--grasp-class CLASS] [--robot FILE.yaml] [--arm-config FILE.yaml] "
+      "[--no-reach-check] [--lcm-url URL] [--max-ticks N]\n",
+      why);
   return 2;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   using quadsag::behavior::sag::SagOptions;
-  std::string config_file, tree_file = QUADSAG_SOURCE_DIR "/configs/trees/sag.xml", target,
-      grasp_class, url;
+  std::string config_file,
+      tree_file = QUADSAG_SOURCE_DIR "/configs/trees/sag.xml", target, grasp_class, url,
+      robot_file = QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml",
+      arm_config_file = QUADSAG_SOURCE_DIR "/configs/controllers/arm_controller.yaml";
+  bool reach_check = true;
   long max_ticks = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -37,8 +46,12 @@ int main(int argc, char** argv) {
       Usage("help");
       return 0;
     }
+    if (a == "--no-reach-check") {
+      reach_check = false;
+      continue;
+    }
     if (a != "--config" && a != "--tree" && a != "--target" && a != "--grasp-class" &&
-        a != "--lcm-url" && a != "--max-ticks") {
+        a != "--robot" && a != "--arm-config" && a != "--lcm-url" && a != "--max-ticks") {
       return Usage(("unknown argument '" + a + "'").c_str());
     }
     if ((v = value()) == nullptr) return Usage((a + " needs a value").c_str());
@@ -50,6 +63,10 @@ int main(int argc, char** argv) {
       target = v;
     else if (a == "--grasp-class")
       grasp_class = v;
+    else if (a == "--robot")
+      robot_file = v;
+    else if (a == "--arm-config")
+      arm_config_file = v;
     else if (a == "--lcm-url")
       url = v;
     else {
@@ -76,7 +93,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "supervisor: %s\n", error.c_str());
     return 1;
   }
+  quadsag::supervisor::GraspFilter reach_filter;
+  if (reach_check && !quadsag::supervisor::LoadGraspReachFilter(
+                         robot_file, arm_config_file, options.lift_height, &reach_filter, &error)) {
+    std::fprintf(stderr, "supervisor: %s\n", error.c_str());
+    return 1;
+  }
   quadsag::supervisor::SupervisorNode node(*bus, std::move(sag));
+  if (reach_filter) node.SetGraspFilter(std::move(reach_filter));
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   std::fprintf(stderr, "supervisor: target '%s', tree %s, bus %s\n", options.target_class.c_str(),

@@ -41,7 +41,7 @@ void SupervisorNode::OnRobotState(const robot_state_t& state) {
   // Inputs other processes computed from this same state are a race: use those from before.
   in.arm_status = arm_status_.LatestBefore(state.utime);
   in.detections = detections_.LatestBefore(state.utime);
-  in.grasp_candidates = grasp_candidates_.LatestBefore(state.utime);
+  in.grasp_candidates = FilterGrasps(grasp_candidates_.LatestBefore(state.utime), state);
   const behavior::sag::SagOutputs& out = sag_->Step(in, state.utime);
   // SAG_COMMAND last: the simulator steps once it has it; the request and the detector's
   // target must be on the bus first.
@@ -54,6 +54,41 @@ void SupervisorNode::OnRobotState(const robot_state_t& state) {
   ++ticks_;
   stats_.Record(state.utime, timer.ElapsedUs());
   heartbeat_.Update(state.utime);
+}
+
+int FilterGraspCandidates(const grasp_candidates_t& reply, const robot_state_t& state,
+                          const GraspFilter& filter, grasp_candidates_t* out) {
+  *out = reply;
+  out->grasps.clear();
+  std::string first_why;
+  int refused = 0;
+  for (const grasp_t& g : reply.grasps) {
+    std::string why;
+    if (filter(g, state, &why)) {
+      out->grasps.push_back(g);
+    } else {
+      ++refused;
+      if (first_why.empty()) first_why = why;
+    }
+  }
+  out->num_grasps = static_cast<int32_t>(out->grasps.size());
+  if (reply.success && out->grasps.empty()) {
+    out->success = false;
+    out->failure_reason = "no reachable candidate (" + std::to_string(refused) +
+                          " refused; first: " + first_why + ")";
+  }
+  return refused;
+}
+
+const grasp_candidates_t* SupervisorNode::FilterGrasps(const grasp_candidates_t* reply,
+                                                       const robot_state_t& state) {
+  if (reply == nullptr || !grasp_filter_ || !reply->success) return reply;
+  if (reply->request_id == filtered_request_id_ && reply->utime == filtered_utime_)
+    return &filtered_;
+  filtered_request_id_ = reply->request_id;
+  filtered_utime_ = reply->utime;
+  grasps_filtered_out_ += FilterGraspCandidates(*reply, state, grasp_filter_, &filtered_);
+  return &filtered_;
 }
 
 void SupervisorNode::PublishBtStatus(const behavior::sag::SagOutputs& out, int64_t utime) {

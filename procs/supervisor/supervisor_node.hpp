@@ -2,6 +2,7 @@
 // The supervisor process shell: decodes the inputs, calls SagSupervisor::Step at 50 Hz on the
 // robot clock (ROBOT_STATE utime) and encodes SAG_COMMAND, GRASP_REQUEST, DETECTOR_TARGET,
 // BT_STATUS and HEARTBEAT.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -22,10 +23,24 @@
 
 namespace quadsag::supervisor {
 
+// Decides whether a grasp candidate can be executed from where the robot is (false with *why).
+using GraspFilter =
+    std::function<bool(const grasp_t& grasp, const robot_state_t& state, std::string* why)>;
+
+// Copies `reply` into *out without the candidates `filter` refuses (order kept); an empty result
+// is a failure naming the first refusal. Returns the number refused.
+int FilterGraspCandidates(const grasp_candidates_t& reply, const robot_state_t& state,
+                          const GraspFilter& filter, grasp_candidates_t* out);
+
 class SupervisorNode {
  public:
   SupervisorNode(bus::Bus& bus, std::unique_ptr<behavior::sag::SagSupervisor> sag,
                  double rate_hz = 50.0);
+
+  // Candidates the filter refuses are removed from each GRASP_CANDIDATES reply before the tree
+  // sees it (order kept); a reply left empty becomes a failure naming the first refusal.
+  void SetGraspFilter(GraspFilter filter) { grasp_filter_ = std::move(filter); }
+  int64_t grasps_filtered_out() const { return grasps_filtered_out_; }
 
   int64_t ticks() const { return ticks_; }
   bool finished() const { return sag_->finished(); }
@@ -48,6 +63,13 @@ class SupervisorNode {
   bus::Publisher<bt_status_t> bt_status_;
   bus::HeartbeatPublisher heartbeat_;
   bus::Subscriber<robot_state_t> robot_state_;  // last: its callback uses everything above
+  const grasp_candidates_t* FilterGrasps(const grasp_candidates_t* reply,
+                                         const robot_state_t& state);
+  GraspFilter grasp_filter_;
+  grasp_candidates_t filtered_{};
+  int64_t filtered_request_id_ = -1;
+  int64_t filtered_utime_ = -1;
+  int64_t grasps_filtered_out_ = 0;
   bt_status_t bt_msg_{};
   int64_t ticks_ = 0;
   int64_t last_bt_status_utime_ = 0;

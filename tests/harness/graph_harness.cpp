@@ -3,6 +3,7 @@
 #include "arm_controller_node.hpp"
 #include "detector_node.hpp"
 #include "grasp_generator_node.hpp"
+#include "grasp_reach_filter.hpp"
 #include "quadsag/arm_control/config.hpp"
 #include "quadsag/behavior/sag/sag_supervisor.hpp"
 #include "quadsag/config/yaml_reader.hpp"
@@ -84,6 +85,12 @@ std::unique_ptr<GraphHarness> GraphHarness::Create(const scenario::Scenario& sce
     auto sag = behavior::sag::SagSupervisor::CreateFromFile(sag_options, SourcePath(o.tree), error);
     if (!sag) return nullptr;
     n->supervisor = std::make_unique<supervisor::SupervisorNode>(*h->bus_, std::move(sag));
+    // As the process does: candidates the arm cannot reach from the grasp stance are dropped.
+    supervisor::GraspFilter reach;
+    if (!supervisor::LoadGraspReachFilter(SourcePath(o.robot), SourcePath(o.arm_config),
+                                          sag_options.lift_height, &reach, error))
+      return nullptr;
+    n->supervisor->SetGraspFilter(std::move(reach));
   }
   h->nodes_ = std::move(n);
   if (!h->sim_->LoadScenario(scenario, error)) return nullptr;

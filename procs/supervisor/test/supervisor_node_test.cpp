@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "grasp_reach_filter.hpp"
 #include "quadsag/bus/channels.hpp"
 
 namespace quadsag::supervisor {
@@ -39,6 +40,63 @@ TEST(SupervisorNodeTest, TicksAtFiftyHertzOfRobotTimeAndPublishes) {
   EXPECT_EQ(status.latest().tree_id, "SAG");
   ASSERT_GE(target.counters().messages, 1u);
   EXPECT_EQ(target.latest().class_name, "ball");
+}
+
+grasp_t TopGraspAt(double x, double y, double z) {
+  grasp_t g{};
+  // Straight down (G x = -z), closing along y: quat of the rotation with columns
+  // (0,0,-1), (0,1,0), (1,0,0).
+  const Eigen::Matrix3d R = (Eigen::Matrix3d() << 0, 0, 1, 0, 1, 0, -1, 0, 0).finished();
+  const Eigen::Quaterniond q(R);
+  g.quat_WG[0] = q.w(), g.quat_WG[1] = q.x(), g.quat_WG[2] = q.y(), g.quat_WG[3] = q.z();
+  g.p_W_tcp[0] = x, g.p_W_tcp[1] = y, g.p_W_tcp[2] = z;
+  g.p_W_pregrasp[0] = x, g.p_W_pregrasp[1] = y, g.p_W_pregrasp[2] = z + 0.1;
+  g.width = 0.05;
+  return g;
+}
+
+TEST(GraspReachFilterTest, UnreachableCandidatesAreRemovedBeforeTheTreeSeesThem) {
+  GraspFilter filter;
+  std::string error;
+  ASSERT_TRUE(LoadGraspReachFilter(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml",
+                                   QUADSAG_SOURCE_DIR "/configs/controllers/arm_controller.yaml",
+                                   0.2, &filter, &error))
+      << error;
+  robot_state_t state{};
+  state.quat_WB[0] = 1.0;
+  state.p_WB[2] = 0.596;
+  grasp_candidates_t reply{};
+  reply.request_id = 7;
+  reply.success = true;
+  reply.grasps = {TopGraspAt(1.5, 0.2, -0.4),  // 0.4 m below the ground
+                  TopGraspAt(1.5, 0.2, 0.05), TopGraspAt(1.2, -0.3, 0.5)};
+  reply.num_grasps = 3;
+  grasp_candidates_t out;
+  EXPECT_EQ(FilterGraspCandidates(reply, state, filter, &out), 1);
+  ASSERT_TRUE(out.success);
+  ASSERT_EQ(out.num_grasps, 2);
+  EXPECT_DOUBLE_EQ(out.grasps[0].p_W_tcp[2], 0.05);  // order kept
+  EXPECT_DOUBLE_EQ(out.grasps[1].p_W_tcp[2], 0.5);
+  EXPECT_EQ(out.request_id, 7);
+
+  reply.grasps = {TopGraspAt(1.5, 0.2, -0.4)};
+  reply.num_grasps = 1;
+  EXPECT_EQ(FilterGraspCandidates(reply, state, filter, &out), 1);
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.num_grasps, 0);
+  EXPECT_NE(out.failure_reason.find("no reachable candidate (1 refused; first: pre-grasp out of "
+                                    "reach"),
+            std::string::npos)
+      << out.failure_reason;
+}
+
+TEST(GraspReachFilterTest, MissingFilesAreNamed) {
+  GraspFilter filter;
+  std::string error;
+  EXPECT_FALSE(LoadGraspReachFilter("/nonexistent/robot.yaml",
+                                    QUADSAG_SOURCE_DIR "/configs/controllers/arm_controller.yaml",
+                                    0.2, &filter, &error));
+  EXPECT_NE(error.find("/nonexistent/robot.yaml"), std::string::npos) << error;
 }
 
 }  // namespace
