@@ -50,6 +50,11 @@ null_kd: 1.0
 grasp_speed: 0.08
 grasp_position_tolerance: 0.015
 grasp_orientation_tolerance: 0.08
+# The final approach starts once the tool is at the pre-grasp (or after the wait): a lagging
+# impedance would otherwise start it from behind and cut the corner into the object.
+pregrasp_position_tolerance: 0.012
+pregrasp_orientation_tolerance: 0.10
+pregrasp_max_wait: 2.0
 
 # ---- base reference generators
 maintain_kp: 1.0

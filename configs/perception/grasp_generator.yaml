@@ -7,6 +7,24 @@ max_frame_age_s: 2.0        # robot clock; an older "latest" frame is refused
 heartbeat_hz: 2.0
 
 generator:
+  # Model-based grasps for classes of known shape: the shape is fitted to the view (a sphere,
+  # a standing or lying cylinder, a box on a face) and grasps are placed on the whole of it,
+  # checked along their path from the pre-grasp; they rank above the view-only candidates.
+  shapes:
+    class_shapes: {ball: sphere, bottle: cylinder, box: box}
+    max_rms: 0.006          # fit residual above which the fit is refused
+    min_size: 0.01          # radius / half extent accepted
+    max_size: 0.20
+    support_layer: 0.02     # two upward layers this far apart: the lower is a table top
+    grip_depth: 0.03        # top-down grasps: tool centre this far below the top face
+    side_height: 0.6        # side grasps of a standing cylinder, fraction of its height
+    tip_clearance: 0.012    # finger tips above the support
+    path_clearance: 0.008   # the hand's path clears the shape by this (less for tight fits)
+    width_clearance: 0.0025 # each side between the shape and the open fingers
+    yaw_steps: 3            # approach azimuths within +-max_yaw_offset_deg of the line of sight
+    max_yaw_offset_deg: 35
+    tilt_steps: 3           # from vertical (top-down) up to max_tilt_deg towards the robot
+    max_tilt_deg: 40
   crop:
     core_fraction: 0.5      # robust target depth: median over the central 50 % of the box
     band_front: 0.10        # kept in front of the robust depth
