@@ -1,5 +1,7 @@
 #include "graph_harness.hpp"
 
+#include <cstdlib>
+
 #include "arm_controller_node.hpp"
 #include "detector_node.hpp"
 #include "grasp_generator_node.hpp"
@@ -17,7 +19,10 @@ namespace quadsag::testing {
 
 std::string SourcePath(const std::string& relative) {
   if (!relative.empty() && relative.front() == '/') return relative;
-  return std::string(QUADSAG_SOURCE_DIR) + "/" + relative;
+  // QUADSAG_REPO points at another checkout's configs (as for tools/sag): a snapshot keeps a
+  // long in-process batch on the configs it started with while the tree changes.
+  const char* repo = std::getenv("QUADSAG_REPO");
+  return std::string(repo && repo[0] ? repo : QUADSAG_SOURCE_DIR) + "/" + relative;
 }
 
 struct GraphHarness::Nodes {

@@ -73,7 +73,7 @@ class GraphHarness {
   std::unique_ptr<Nodes> nodes_;
 };
 
-// The path of a source-tree file (configs, scenarios).
+// The path of a source-tree file (configs, scenarios); under $QUADSAG_REPO when set.
 std::string SourcePath(const std::string& relative);
 
 }  // namespace quadsag::testing
