@@ -1,6 +1,7 @@
 #include "nodes.hpp"
 
 #include "arm_controller_node.hpp"
+#include "grasp_reach_filter.hpp"
 #include "quadsag/bus/channels.hpp"
 #include "quadsag/config/yaml_reader.hpp"
 #include "quadsag/model/description.hpp"
@@ -42,6 +43,7 @@ class SupervisorHolder final : public NodeInstance {
  public:
   SupervisorHolder(bus::Bus& bus, std::unique_ptr<behavior::sag::SagSupervisor> sag)
       : node_(bus, std::move(sag)) {}
+  supervisor::SupervisorNode& node() { return node_; }
 
  private:
   supervisor::SupervisorNode node_;
@@ -99,7 +101,15 @@ std::unique_ptr<NodeInstance> CreateNode(const NodeSpec& spec, bus::Bus& bus,
     auto sag = behavior::sag::SagSupervisor::CreateFromFile(
         options, Or(settings.tree_path, "configs/trees/sag.xml"), error);
     if (!sag) return nullptr;
-    return std::make_unique<SupervisorHolder>(bus, std::move(sag));
+    // The process' grasp reach filter, from the same robot description and arm config.
+    supervisor::GraspFilter reach;
+    if (!supervisor::LoadGraspReachFilter(Or(settings.robot_path, "configs/robot/robot.yaml"),
+                                          Or("", "configs/controllers/arm_controller.yaml"),
+                                          options.lift_height, &reach, error))
+      return nullptr;
+    auto holder = std::make_unique<SupervisorHolder>(bus, std::move(sag));
+    holder->node().SetGraspFilter(std::move(reach));
+    return holder;
   }
   model::RobotDescription robot;
   if (!model::LoadRobotDescription(Or(settings.robot_path, "configs/robot/robot.yaml"), &robot,
