@@ -145,7 +145,10 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
   const bool ee_unit = Has(arm_units, Cmd::ARM_VISUAL_SERVOING) ||
                        Has(arm_units, Cmd::ARM_EE_LOOK_BACK) ||
                        Has(arm_units, Cmd::ARM_EE_HEIGHT_ROLL);
-  const bool home = Has(arm_units, Cmd::ARM_HOME_POSTURE);
+  // The near search posture is a joint posture like home, with its own joint targets.
+  const bool near = Has(arm_units, Cmd::ARM_LOOK_NEAR);
+  const bool home = Has(arm_units, Cmd::ARM_HOME_POSTURE) || near;
+  const ArmVector& posture = near ? k.near_q : k.home_q;
   const UpperMode upper = pose         ? UpperMode::kPose
                           : wrist_unit ? UpperMode::kWristImpedance
                           : home       ? UpperMode::kHome
@@ -210,7 +213,7 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
     const double q3 = upper == UpperMode::kWristImpedance ? k.home_q[2] : q_hold_[2];
     SetJointPd(2, q3, 0, k.joint_kp[2], k.joint_kd[2]);
   } else if (upper == UpperMode::kHome || upper == UpperMode::kJointHold) {
-    const ArmVector& target = upper == UpperMode::kHome ? k.home_q : q_hold_;
+    const ArmVector& target = upper == UpperMode::kHome ? posture : q_hold_;
     for (int i = 0; i < 4; ++i) SetJointPd(i, target[i], 0, k.joint_kp[i], k.joint_kd[i]);
     wrist_target_A_ = p_A_wrist_;
   }
@@ -257,7 +260,7 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
         J_rot, R_AC_des * R_CEE_, kin_.pose(ArmFrame::kEndEffector).linear(), w, k.ee_kp, k.ee_kd);
     tau_.tail<3>() += t;
   } else if (lower == LowerMode::kHome || lower == LowerMode::kJointHold) {
-    const ArmVector& target = lower == LowerMode::kHome ? k.home_q : q_hold_;
+    const ArmVector& target = lower == LowerMode::kHome ? posture : q_hold_;
     for (int i = 4; i < 7; ++i) SetJointPd(i, target[i], 0, k.joint_kp[i], k.joint_kd[i]);
   }
 
@@ -304,10 +307,10 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
   }
 
   // ---- reached bits of the arm units that have their own completion
-  if (Has(arm_units, Cmd::ARM_HOME_POSTURE)) {
+  if (home) {
     const unsigned mask = lower == LowerMode::kHome ? model::kAllJoints : 0b0001111u;
-    if (PostureReached(q_, qd_, k.home_q, mask, k.joint_tolerance, k.joint_speed_tolerance))
-      reached_ |= Cmd::ARM_HOME_POSTURE;
+    if (PostureReached(q_, qd_, posture, mask, k.joint_tolerance, k.joint_speed_tolerance))
+      reached_ |= near ? int32_t{Cmd::ARM_LOOK_NEAR} : int32_t{Cmd::ARM_HOME_POSTURE};
   }
   if (upper == UpperMode::kWristImpedance) {
     if (Has(arm_units, Cmd::ARM_WRIST_ADJUST_HEIGHT)) {

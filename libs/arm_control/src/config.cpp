@@ -15,8 +15,8 @@ bool ArmControlConfig::IsValid(std::string* error) const {
     *error = "min_reach must be below workspace_reach";
     return false;
   }
-  if (!home_q.allFinite()) {
-    *error = "home_q must be finite";
+  if (!home_q.allFinite() || !near_q.allFinite()) {
+    *error = "home_q and near_q must be finite";
     return false;
   }
   return true;

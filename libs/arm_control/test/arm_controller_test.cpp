@@ -125,6 +125,55 @@ TEST_F(ArmControllerTest, HomePostureUsesTheDriverJointPdAndReportsReached) {
   EXPECT_NE(out->status.reached & Cmd::ARM_HOME_POSTURE, 0);
 }
 
+// The near search posture: a joint posture of its own (the camera almost straight down), reached
+// like home and reported with its own bit; it wins over home when both are asked for.
+TEST_F(ArmControllerTest, LookNearPostureUsesItsOwnJointTargetsAndReportsReached) {
+  const ArmControllerOutput* out =
+      &controller_->Step(state_, nullptr, Command(Cmd::ARM_LOOK_NEAR), state_.utime);
+  EXPECT_EQ(controller_->upper_mode(), UpperMode::kHome);
+  EXPECT_EQ(controller_->lower_mode(), LowerMode::kHome);
+  for (int i = 0; i < 7; ++i) EXPECT_DOUBLE_EQ(out->arm.q_des[i], config_.near_q[i]) << i;
+  EXPECT_EQ(out->status.reached & Cmd::ARM_LOOK_NEAR, 0);  // still at home
+  SetArm(config_.near_q);
+  out = &controller_->Step(
+      state_, nullptr, Command(int32_t{Cmd::ARM_LOOK_NEAR} | Cmd::ARM_HOME_POSTURE), state_.utime);
+  for (int i = 0; i < 7; ++i) EXPECT_DOUBLE_EQ(out->arm.q_des[i], config_.near_q[i]) << i;
+  EXPECT_NE(out->status.reached & Cmd::ARM_LOOK_NEAR, 0);
+  EXPECT_EQ(out->status.reached & Cmd::ARM_HOME_POSTURE, 0);
+  // The camera looks within 15 degrees of straight down, 0.35-0.45 m ahead of the arm base.
+  model::ArmKinematics kin;
+  arm_->ForwardKinematics(config_.near_q, &kin);
+  const Eigen::Isometry3d X_BC = arm_->X_BF(kin, ArmFrame::kCamera);
+  EXPECT_LT(X_BC.linear().col(2).z(), std::cos(15 * M_PI / 180) * -1);
+  EXPECT_NEAR(X_BC.translation().x() - arm_->X_BA().translation().x(), 0.4, 0.05);
+}
+
+// Walk (BASE_MOVE_FORWARD_DISTANCE with the yaw unit): an object nearer to the end-effector than
+// the set distance makes the base step back, at most max_backward_speed, until it is there.
+TEST_F(ArmControllerTest, WalkStepsBackWhenTheObjectIsCloserThanTheSetDistance) {
+  const int32_t walk = int32_t{Cmd::BASE_MOVE_FORWARD_DISTANCE} | Cmd::BASE_ROTATE_YAW_AS_EE;
+  // 0.85 m ahead of B, about 0.05 m from the end-effector at home: 0.55 m too close.
+  detections_t d = Detection(Vector3d(0.85, 0.0, 0.05));
+  const ArmControllerOutput* out =
+      &controller_->Step(state_, &d, Command(Cmd::ARM_VISUAL_SERVOING, walk), state_.utime);
+  EXPECT_LT(out->status.ee_object_distance, 0.1);
+  EXPECT_DOUBLE_EQ(out->base.v_B[0], -config_.max_backward_speed);
+  EXPECT_EQ(out->status.reached & (Cmd::BASE_MOVE_FORWARD_DISTANCE << 16), 0);
+  // 5 cm too close: backs up in proportion.
+  model::ArmKinematics kin;
+  arm_->ForwardKinematics(config_.home_q, &kin);
+  const Vector3d p_B_ee = arm_->X_BF(kin, ArmFrame::kEndEffector).translation();
+  d = Detection(Vector3d(p_B_ee.x() + 0.55, p_B_ee.y(), 0.05));
+  out = &controller_->Step(state_, &d, Command(Cmd::ARM_VISUAL_SERVOING, walk), state_.utime);
+  EXPECT_NEAR(out->status.ee_object_distance, 0.55, 1e-9);
+  EXPECT_NEAR(out->base.v_B[0], -0.05 * config_.forward_kp, 1e-9);
+  // At the set distance: reached, no motion.
+  d = Detection(Vector3d(p_B_ee.x() + 0.6, p_B_ee.y(), 0.05));
+  out = &controller_->Step(state_, &d, Command(Cmd::ARM_VISUAL_SERVOING, walk), state_.utime);
+  EXPECT_NEAR(out->base.v_B[0], 0.0, 1e-9);
+  EXPECT_NE(out->status.reached & (Cmd::BASE_MOVE_FORWARD_DISTANCE << 16), 0);
+}
+
 TEST_F(ArmControllerTest, JointPdCanBeComputedHereInstead) {
   config_.joint_pd_in_driver = false;
   ArmController c(*arm_, config_);
@@ -320,13 +369,14 @@ TEST_F(ArmControllerTest, StepDoesNotAllocate) {
               int32_t{Cmd::BASE_ROTATE_YAW_AS_EE} | Cmd::BASE_MOVE_FORWARD_DISTANCE),
       Command(Cmd::ARM_EE_HEIGHT_ROLL, Cmd::BASE_MAINTAIN_POSE),
       grasp,
+      Command(Cmd::ARM_LOOK_NEAR),
   };
   controller_->Step(state_, &d, commands[0], state_.utime);  // warm-up
   const long before = quadsag::testing::AllocationCount();
-  for (int k = 0; k < 600; ++k) {
+  for (int k = 0; k < 700; ++k) {
     state_.utime += 1000;
     d.utime = state_.utime;
-    sag_command_t c = commands[(k / 100) % 6];
+    sag_command_t c = commands[(k / 100) % 7];
     c.utime = state_.utime;
     controller_->Step(state_, &d, c, state_.utime);
   }

@@ -237,7 +237,7 @@ bool Validate(const grasp_candidates_t& m, std::string* why) {
 
 bool Validate(const sag_command_t& m, std::string* why) {
   Check c("sag_command_t", why);
-  c.True(m.arm_units >= 0 && m.arm_units < 256, "arm_units", "has unknown bits");
+  c.True(m.arm_units >= 0 && m.arm_units < 512, "arm_units", "has unknown bits");  // to LOOK_NEAR
   c.True(m.base_units >= 0 && m.base_units < 64, "base_units", "has unknown bits");
   c.Enum("gait", m.gait, 0, 2).Enum("side", m.side, -1, 1);
   c.Range("ee_object_distance", m.ee_object_distance, 0.0, 5.0);

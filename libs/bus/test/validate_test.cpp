@@ -99,6 +99,10 @@ TEST(Validate, SagCommandAndSimControl) {
   auto s = samples::SagCommand();
   s.arm_units = 1 << 12;
   EXPECT_EQ(Why(s), "sag_command_t.arm_units has unknown bits");
+  s.arm_units = sag_command_t::ARM_LOOK_NEAR;  // the highest known bit
+  EXPECT_TRUE(Validate(s, nullptr));
+  s.arm_units = 2 * sag_command_t::ARM_LOOK_NEAR;
+  EXPECT_EQ(Why(s), "sag_command_t.arm_units has unknown bits");
   s = samples::SagCommand();
   s.side = 3;
   EXPECT_EQ(Why(s), "sag_command_t.side = 3 is not a known value");

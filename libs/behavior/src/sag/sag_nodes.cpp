@@ -342,6 +342,9 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   const int32_t kServo = Bit(Cmd::ARM_VISUAL_SERVOING);
   unit("HomePosture",
        {Bit(Cmd::ARM_HOME_POSTURE), 0, Bit(Cmd::ARM_HOME_POSTURE), Completion::kReached}, {});
+  // The near search posture: the camera down at the ground 0.7-1.3 m ahead, below home's view.
+  unit("LookNear", {Bit(Cmd::ARM_LOOK_NEAR), 0, Bit(Cmd::ARM_LOOK_NEAR), Completion::kReached},
+       {});
   // The end-effector keeps its height and roll while the wrist circles, so the camera looks
   // ahead again after a look-back.
   unit("WristCircle",

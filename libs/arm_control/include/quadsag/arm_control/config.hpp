@@ -47,6 +47,10 @@ struct ArmControlConfig {
   // Search posture for ARM_HOME_POSTURE: the vendor home with joint 6 bent so the camera looks
   // about 40 degrees down-forward (the vendor home looks at the horizon).
   ArmVector home_q = (ArmVector() << 0, 0.26, 3.14, -2.27, 0, 0.26, 1.57).finished();
+  // Near search posture for ARM_LOOK_NEAR: home_q with joint 6 bent on until the camera looks
+  // almost straight down; it sees the ground 0.7-1.3 m ahead of the base centre, which home_q
+  // (from about 1.55 m) and the gripper below the image do not.
+  ArmVector near_q = (ArmVector() << 0, 0.26, 3.14, -2.27, 0, -0.45, 1.57).finished();
   ArmVector joint_kp = (ArmVector() << 200, 200, 120, 120, 25, 25, 12).finished();
   ArmVector joint_kd = (ArmVector() << 20, 20, 10, 10, 2, 2, 1).finished();
   double joint_tolerance = 0.03;       // rad, home posture reached
@@ -140,6 +144,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("sag_command_timeout", &sag_command_timeout, Bounds{0.001, 60.0});
   a->VisitOptional("dt", &dt, Bounds{1e-4, 0.01});
   a->VisitOptional("home_q", &home_q, Bounds{-7.0, 7.0});
+  a->VisitOptional("near_q", &near_q, Bounds{-7.0, 7.0});
   a->VisitOptional("joint_kp", &joint_kp, Bounds{0.0, 2e3});
   a->VisitOptional("joint_kd", &joint_kd, Bounds{0.0, 2e2});
   a->VisitOptional("joint_tolerance", &joint_tolerance, Bounds{1e-4, 1.0});
