@@ -1,5 +1,6 @@
-// Top grasps executed in the simulator (issue 8). For each randomised placement of a bottle or a
-// box, on the ground or on a table, in front of the standing robot:
+// Top grasps executed in the simulator (issues 8 and 16). For each randomised placement of a
+// bottle, a box or a ball of the benchmark's sizes, on the ground or on a table, in front of the
+// standing robot:
 //   1. the arm holds a posture (solved by IK) in which the wrist camera looks at the object;
 //   2. the test driver sends GRASP_REQUEST; the real grasp generator answers from the real
 //      camera frame and the real detector's box;
@@ -15,6 +16,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -47,6 +51,7 @@ enum class Kind { kBottle, kBox, kBall };
 struct Placement {
   Kind kind = Kind::kBottle;
   bool table = false;
+  Vector3d size = Vector3d::Zero();  // bottle (radius, length, -), box (x, y, z), ball (radius)
   Vector3d p_B;  // object centre (x, y in the trunk frame at the start; z from the support)
   double yaw = 0;
 };
@@ -57,12 +62,15 @@ const char* KindName(Kind k) {
 
 std::string Describe(const Placement& p) {
   char buf[128];
-  std::snprintf(buf, sizeof(buf), "%-6s %-6s x %.2f y %+.2f yaw %+.2f", KindName(p.kind),
-                p.table ? "table" : "ground", p.p_B.x(), p.p_B.y(), p.yaw);
+  std::snprintf(buf, sizeof(buf), "%-6s %-6s x %.2f y %+.2f yaw %+.2f size %.3f %.3f %.3f",
+                KindName(p.kind), p.table ? "table" : "ground", p.p_B.x(), p.p_B.y(), p.yaw,
+                p.size.x(), p.size.y(), p.size.z());
   return buf;
 }
 
 constexpr double kTableHeight = 0.40;
+// Failed placements allowed per class in SuccessPerClass (measured minus a margin).
+const std::map<std::string, int> kAllowedFailures = {{"bottle", 1}, {"box", 1}, {"ball", 1}};
 constexpr double kLiftHeight = 0.20;  // SagOptions::lift_height
 
 std::string ScenarioYaml(const Placement& p) {
@@ -70,21 +78,22 @@ std::string ScenarioYaml(const Placement& p) {
   char obj[512];
   if (p.kind == Kind::kBottle) {
     std::snprintf(obj, sizeof(obj),
-                  "  - {name: target, class: bottle, shape: cylinder, size: {radius: 0.035, "
-                  "length: 0.22}, mass: 0.4, friction: 0.9, color: [200, 30, 30], pose: {xyz: "
+                  "  - {name: target, class: bottle, shape: cylinder, size: {radius: %.4f, "
+                  "length: %.4f}, mass: 0.4, friction: 0.9, color: [200, 30, 30], pose: {xyz: "
                   "[%.4f, %.4f, %.4f], rpy: [0, 0, %.4f]}}\n",
-                  p.p_B.x(), p.p_B.y(), support + 0.11, p.yaw);
+                  p.size.x(), p.size.y(), p.p_B.x(), p.p_B.y(), support + 0.5 * p.size.y(), p.yaw);
   } else if (p.kind == Kind::kBall) {
     std::snprintf(obj, sizeof(obj),
-                  "  - {name: target, class: ball, shape: sphere, size: {radius: 0.04}, mass: "
+                  "  - {name: target, class: ball, shape: sphere, size: {radius: %.4f}, mass: "
                   "0.2, friction: 0.9, color: [40, 180, 60], pose: {xyz: [%.4f, %.4f, %.4f]}}\n",
-                  p.p_B.x(), p.p_B.y(), support + 0.04);
+                  p.size.x(), p.p_B.x(), p.p_B.y(), support + p.size.x());
   } else {
     std::snprintf(obj, sizeof(obj),
-                  "  - {name: target, class: box, shape: box, size: {x: 0.05, y: 0.07, z: 0.12}, "
+                  "  - {name: target, class: box, shape: box, size: {x: %.4f, y: %.4f, z: %.4f}, "
                   "mass: 0.3, friction: 0.9, color: [30, 60, 200], pose: {xyz: [%.4f, %.4f, "
                   "%.4f], rpy: [0, 0, %.4f]}}\n",
-                  p.p_B.x(), p.p_B.y(), support + 0.06, p.yaw);
+                  p.size.x(), p.size.y(), p.size.z(), p.p_B.x(), p.p_B.y(),
+                  support + 0.5 * p.size.z(), p.yaw);
   }
   std::string yaml =
       "name: grasp_placement\nduration: 60\nrobot: {base: {xyz: [0, 0, 0.60]}}\n"
@@ -366,17 +375,22 @@ Outcome RunPlacement(const Placement& p) {
       return out;
     }
   }
-  // 4. Hold the lifted object for 3 s; SIM_TRUTH judges.
+  // 4. Hold the lifted object for 3 s; SIM_TRUTH judges as `sag run` does: 3 s without a break
+  // (a contact that flickers for a step restarts the interval), within 6 s.
   out.stage = "hold";
-  bool held = true;
-  graph->RunUntil(
+  double held_since = -1;
+  const bool held = graph->RunUntil(
       [&] {
         const sim_truth_t t = graph->Truth();
         out.max_lift = std::max(out.max_lift, t.target_lift);
-        held = held && t.object_lifted && t.object_held;
-        return !held;
+        if (!(t.object_lifted && t.object_held)) {
+          held_since = -1;
+          return false;
+        }
+        if (held_since < 0) held_since = graph->time();
+        return graph->time() - held_since >= 3.0;
       },
-      3.0, 50);
+      6.0, 50);
   if (!held) {
     out.failure = "not lifted and held for 3 s";
     return out;
@@ -385,62 +399,84 @@ Outcome RunPlacement(const Placement& p) {
   return out;
 }
 
+// Placements in front of the robot, a third of them on a table; bottles, boxes and balls in
+// turn, their sizes drawn from the benchmark's class ranges (configs/benchmarks/sag.yaml).
 std::vector<Placement> Placements(int n) {
-  std::mt19937_64 rng(20261213);
+  std::mt19937_64 rng(20261217);
   auto uniform = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
   std::vector<Placement> list;
   for (int i = 0; i < n; ++i) {
     Placement p;
-    // Bottles and boxes alternate for the first 20 (issue 8's set); balls after them.
-    p.kind = i >= 20 ? Kind::kBall : i % 2 == 0 ? Kind::kBottle : Kind::kBox;
-    p.table = (i / 2) % 2 == 1;
+    p.kind = static_cast<Kind>(i % 3);
+    p.table = (i / 3) % 3 == 2;
     p.p_B = Vector3d(uniform(1.6, 1.9), uniform(-0.3, 0.3), 0);
     p.yaw = uniform(-1.5, 1.5);
+    if (p.kind == Kind::kBottle)
+      p.size = Vector3d(uniform(0.028, 0.04), uniform(0.16, 0.26), 0);
+    else if (p.kind == Kind::kBox)
+      p.size = Vector3d(uniform(0.04, 0.07), uniform(0.05, 0.08), uniform(0.08, 0.16));
+    else
+      p.size = Vector3d(uniform(0.03, 0.04), 0, 0);
     list.push_back(p);
   }
   return list;
 }
 
-TEST(GraspSim, TopGraspLiftsObjectsOnTheGroundAndOnATable) {
-  int n = 24;
-  if (const char* env = std::getenv("QUADSAG_GRASP_PLACEMENTS")) n = std::max(1, std::atoi(env));
-  // QUADSAG_GRASP_ONLY=i runs placement i alone (with QUADSAG_GRASP_TRACE, to debug it).
+// CTest runs each placement as its own test (tests/grasping/CMakeLists.txt: grasp_sim_<i>,
+// QUADSAG_GRASP_ONLY=i) so they spread over the cores; each writes its outcome for the summary.
+int NumPlacements() {
+  const char* env = std::getenv("QUADSAG_GRASP_PLACEMENTS");
+  return env ? std::max(1, std::atoi(env)) : 45;
+}
+std::string ResultFile(int i) {
+  const char* dir = std::getenv("QUADSAG_GRASP_RESULTS");
+  return std::string(dir ? dir : QUADSAG_BINARY_DIR "/grasp_sim") + "/placement_" +
+         std::to_string(i) + ".txt";
+}
+
+TEST(GraspSim, Placement) {
   const char* only_env = std::getenv("QUADSAG_GRASP_ONLY");
-  const int only = only_env ? std::atoi(only_env) : -1;
-  const std::vector<Placement> placements = Placements(std::max(n, only + 1));
-  if (only >= 0) n = 1;
-  int successes = 0;
-  std::array<int, 3> tried{}, grasped{};  // per Kind
-  std::printf(
-      "placement                               result   stage          width  score  lift\n");
-  for (int i = 0; i < static_cast<int>(placements.size()); ++i) {
-    if (only >= 0 && i != only) continue;
-    const Placement& p = placements[static_cast<std::size_t>(i)];
-    const Outcome o = RunPlacement(p);
-    successes += o.success ? 1 : 0;
-    ++tried[static_cast<std::size_t>(p.kind)];
-    grasped[static_cast<std::size_t>(p.kind)] += o.success ? 1 : 0;
-    std::printf("%-40s %-8s %-13s  %.3f  %.2f  %.3f  %s\n", Describe(p).c_str(),
-                o.success ? "grasped" : "failed", o.stage.c_str(), o.grasp_width, o.grasp_score,
-                o.max_lift, o.failure.c_str());
-    std::fflush(stdout);
+  if (only_env == nullptr) GTEST_SKIP() << "QUADSAG_GRASP_ONLY=i selects the placement";
+  const int only = std::atoi(only_env);
+  ASSERT_GE(only, 0);
+  const Placement p = Placements(only + 1)[static_cast<std::size_t>(only)];
+  const std::string file = ResultFile(only);
+  std::filesystem::remove(file);  // never a stale outcome
+  const Outcome o = RunPlacement(p);
+  std::printf("%-40s %-8s %-13s  %.3f  %.2f  %.3f  %s\n", Describe(p).c_str(),
+              o.success ? "grasped" : "failed", o.stage.c_str(), o.grasp_width, o.grasp_score,
+              o.max_lift, o.failure.c_str());
+  std::filesystem::create_directories(std::filesystem::path(file).parent_path());
+  std::ofstream out(file);
+  out << KindName(p.kind) << " " << (o.success ? 1 : 0) << " " << o.stage << "\n";
+  ASSERT_TRUE(out.good()) << "cannot write " << file;
+  // A setup failure (bad scenario, no graph) is a test failure; a failed grasp is a statistic.
+  EXPECT_NE(o.stage, "setup") << o.failure;
+}
+
+TEST(GraspSim, SuccessPerClass) {
+  const int n = NumPlacements();
+  std::map<std::string, std::pair<int, int>> per_class;  // grasped, tried
+  for (int i = 0; i < n; ++i) {
+    std::ifstream in(ResultFile(i));
+    ASSERT_TRUE(in.good()) << "no result for placement " << i << " (" << ResultFile(i)
+                           << "): run the grasp_sim_<i> tests first";
+    std::string kind, stage;
+    int success = 0;
+    in >> kind >> success >> stage;
+    per_class[kind].first += success;
+    ++per_class[kind].second;
   }
-  const double rate = static_cast<double>(successes) / static_cast<double>(n);
-  std::printf("grasp success: %d of %d (%.0f %%): bottles %d/%d, boxes %d/%d, balls %d/%d\n",
-              successes, n, 100.0 * rate, grasped[0], tried[0], grasped[1], tried[1], grasped[2],
-              tried[2]);
-  RecordProperty("success_rate", std::to_string(rate));
-  // Measured (2026-12-13): 18/24; bottles 10/10, boxes 6/10, balls 2/4 (both on the table dropped
-  // while lifting). The bounds leave a placement or two of margin for another machine's rounding.
-  if (only >= 0) return;
-  const int bottles_boxes = grasped[0] + grasped[1], tried_bb = tried[0] + tried[1];
-  if (tried_bb >= 10) {
-    EXPECT_GE(bottles_boxes, static_cast<int>(0.7 * tried_bb))
-        << bottles_boxes << " of " << tried_bb << " bottles and boxes lifted and held";
-  }
-  EXPECT_GE(rate, 0.6) << successes << " of " << n << " placements lifted and held";
+  for (const auto& [kind, c] : per_class)
+    std::printf("%s: %d of %d grasped (%.0f %%)\n", kind.c_str(), c.first, c.second,
+                100.0 * c.first / c.second);
+  // Measured (2026-12-17, 45 placements): see the README. One placement per class of margin for
+  // another machine's rounding.
+  for (const auto& [kind, c] : per_class)
+    EXPECT_GE(c.first, c.second - kAllowedFailures.at(kind))
+        << kind << ": " << c.first << " of " << c.second;
 }
 
 }  // namespace
