@@ -40,14 +40,11 @@ std::string Describe(const GraspResult& r) {
   return text;
 }
 
-class GraspGeneratorTest : public ::testing::Test {
+class GraspGeneratorTest : public testing::GeneratorTest {
  protected:
   void SetUp() override {
-    testing::LoadProject(&config_, &hand_);
-    std::string error;
-    generator_ = GraspGenerator::Create(hand_, &error);
-    ASSERT_NE(generator_, nullptr) << error;
-    params_ = config_.params;
+    testing::GeneratorTest::SetUp();
+    if (HasFatalFailure()) return;
     // The wrist camera 0.6 m from an object at (0.75, 0, ~0.1), looking forward and down.
     camera_.LookAt({0.22, 0.05, 0.38}, {0.75, 0, 0.08});
   }
@@ -79,10 +76,6 @@ class GraspGeneratorTest : public ::testing::Test {
       EXPECT_GE(r.grasps[i - 1].score, r.grasps[i].score);
   }
 
-  GraspGeneratorConfig config_;
-  HandGeometry hand_;
-  GraspParams params_;
-  std::unique_ptr<GraspGenerator> generator_;
   SyntheticCamera camera_;
 };
 

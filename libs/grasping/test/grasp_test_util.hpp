@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <memory>
 #include <string>
 
 #include "quadsag/grasping/grasp_generator.hpp"
@@ -18,6 +19,22 @@ inline void LoadProject(GraspGeneratorConfig* config, HandGeometry* hand) {
   std::string error;
   ASSERT_TRUE(LoadGraspGeneratorConfig(ConfigPath(), config, hand, &error)) << error;
 }
+
+// The project's generator and parameters, loaded once per test.
+class GeneratorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    LoadProject(&config_, &hand_);
+    std::string error;
+    generator_ = GraspGenerator::Create(hand_, &error);
+    ASSERT_NE(generator_, nullptr) << error;
+    params_ = config_.params;
+  }
+  GraspGeneratorConfig config_;
+  HandGeometry hand_;
+  GraspParams params_;
+  std::unique_ptr<GraspGenerator> generator_;
+};
 
 // The 16 corners of the two finger boxes (open to the full stroke) and the 8 of the palm, in W.
 inline std::vector<Eigen::Vector3d> HandCorners(const HandGeometry& h, const Grasp& g) {

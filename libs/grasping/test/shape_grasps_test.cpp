@@ -28,14 +28,11 @@ double TrueDistance(const Shape& s, const Eigen::Vector3d& p_W) {
   return d.cwiseMax(0.0).norm() + std::min(d.maxCoeff(), 0.0);
 }
 
-class ShapeGraspsTest : public ::testing::Test {
+class ShapeGraspsTest : public testing::GeneratorTest {
  protected:
   void SetUp() override {
-    testing::LoadProject(&config_, &hand_);
-    std::string error;
-    generator_ = GraspGenerator::Create(hand_, &error);
-    ASSERT_NE(generator_, nullptr) << error;
-    params_ = config_.params;
+    testing::GeneratorTest::SetUp();
+    if (HasFatalFailure()) return;
     params_.shapes.class_shapes = {{"ball", "sphere"}, {"bottle", "cylinder"}, {"box", "box"}};
     params_.output.max_grasps = 8;
     // The wrist camera above and in front of an object at (0.75, 0, ~0.05): the close view the
@@ -74,10 +71,6 @@ class ShapeGraspsTest : public ::testing::Test {
     EXPECT_GT(shape_grasps, 0);
   }
 
-  GraspGeneratorConfig config_;
-  HandGeometry hand_;
-  GraspParams params_;
-  std::unique_ptr<GraspGenerator> generator_;
   testing::SyntheticCamera camera_;
 };
 
