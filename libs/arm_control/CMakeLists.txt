@@ -5,7 +5,7 @@ quadsag_add_library(arm_control
   PUBLIC_DEPS quadsag::servoing quadsag::model quadsag::config quadsag::lcmtypes Eigen3::Eigen)
 quadsag_add_test(arm_control_test
   SOURCES test/generators_test.cpp test/torque_laws_test.cpp test/arm_controller_test.cpp
-          test/grasp_reach_test.cpp
+          test/grasp_reach_test.cpp test/held_object_test.cpp
   DEPS quadsag::arm_control LABELS unit)
 quadsag_add_benchmark(arm_control_benchmark SOURCES benchmark/arm_controller_benchmark.cpp
   DEPS quadsag::arm_control)

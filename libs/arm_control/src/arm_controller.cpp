@@ -457,25 +457,13 @@ void ArmController::FillStatus(const robot_state_t& state, const sag_command_t& 
   s.at_left_limit = azimuth >= circle_.left_limit - config_.azimuth_tolerance;
   s.at_right_limit = azimuth <= circle_.right_limit + config_.azimuth_tolerance;
   s.gripper_opening = state.gripper_opening;
-  // Closing fingers that stopped short of closed hold something; moving ones only push.
-  // "Stopped": within grip_settle_speed * grip_settle_time of where they were when they last
-  // moved, which tolerates the contact's jitter. Once holding, slips smaller than the object
-  // keep it held: only an open command or fingers closed past object_min_opening release it.
-  const bool closing = out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE;
-  const bool gripping = closing && state.gripper_opening > config_.object_min_opening;
-  const double band = config_.grip_settle_speed * config_.grip_settle_time;
-  if (!closing || grip_still_opening_ < 0 ||
-      std::abs(state.gripper_opening - grip_still_opening_) > band) {
-    grip_still_opening_ = state.gripper_opening;  // the fingers moved: start over here
-    grip_settled_s_ = 0;
-  } else {
-    grip_settled_s_ += config_.dt;
-  }
-  // The driver reports the grip force only while the fingers stall; it need not every tick.
-  holding_object_ =
-      gripping && (holding_object_ || (state.gripper_force > 1.0 &&
-                                       grip_settled_s_ >= config_.grip_settle_time - 1e-9));
-  s.object_in_gripper = holding_object_;
+  HeldObjectOptions held;
+  held.min_opening = config_.object_min_opening;
+  held.settle_time = config_.grip_settle_time;
+  held.settle_speed = config_.grip_settle_speed;
+  s.object_in_gripper =
+      held_object_.Update(out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE,
+                          state.gripper_opening, state.gripper_force, config_.dt, held);
 }
 
 void ArmController::MakeHoldCommand(int64_t stamp) {

@@ -24,6 +24,7 @@
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/arm_control/config.hpp"
 #include "quadsag/arm_control/generators.hpp"
+#include "quadsag/arm_control/held_object.hpp"
 #include "quadsag/arm_control/torque_laws.hpp"
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/base_command_t.hpp"
@@ -128,9 +129,7 @@ class ArmController {
   MaintainPoseGenerator maintain_pose_;
   RotateYawPiGenerator rotate_pi_;
   servoing::WristServo servo_;
-  double grip_still_opening_ = -1;  // where the closing fingers last moved
-  double grip_settled_s_ = 0;       // how long the closing fingers have been still
-  bool holding_object_ = false;     // latched once the closing fingers settled on something
+  HeldObjectDetector held_object_;
   bool has_good_state_ = false;
   int64_t last_state_utime_ = 0;
   ArmVector q_last_good_ = ArmVector::Zero();
