@@ -32,10 +32,11 @@
     </Sequence>
   </BehaviorTree>
 
-  <!-- Home posture; wrist circle to one limit, look back left and right; the same on the other
-       side; then yaw the base by pi and repeat. Ends as soon as the target is detected, but only
-       from the home posture on: what the camera sees on the way there (the horizon, from the
-       start posture) would pick a far object over a near one. -->
+  <!-- Home posture; look near (the camera down at the ground 0.7-1.3 m ahead, which home sees
+       only from about 1.55 m); wrist circle to one limit, look back left and right; the same on
+       the other side; then yaw the base by pi and repeat. Ends as soon as the target is detected,
+       but only from the home posture on: what the camera sees on the way there (the horizon,
+       from the start posture) would pick a far object over a near one. -->
   <BehaviorTree ID="Search">
     <Sequence name="Search">
       <SetDetectorTarget name="DetectTarget" class="{target_class}"/>
@@ -46,6 +47,7 @@
         <Sequence name="Sweep">
           <Repeat name="Rotations" num_cycles="{max_search_rotations}">
             <Sequence name="SweepAndTurn">
+              <LookNear name="LookNear"/>
               <WristCircle name="CircleFirst" side="{first_side}"/>
               <LookBack name="LookBackFirstLeft" side="left"/>
               <LookBack name="LookBackFirstRight" side="right"/>
@@ -117,6 +119,7 @@
   <!-- Palette for Groot2 (checked against the registered nodes when loaded). -->
   <TreeNodesModel>
     <Action ID="HomePosture"/>
+    <Action ID="LookNear"/>
     <Action ID="WristCircle">
       <input_port name="side" type="Side" default="left">left or right</input_port>
     </Action>

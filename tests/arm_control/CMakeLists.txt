@@ -7,3 +7,8 @@ quadsag_add_test(arm_control_sim_test SOURCES arm_control_sim_test.cpp
   DEPS quadsag::arm_control quadsag::locomotion quadsag::sim opencv_core opencv_imgproc
        opencv_imgcodecs
   LABELS sim TIMEOUT 300)
+# The near search posture in rendered scenes through the real colour detector (issue 16 item 6).
+quadsag_add_test(near_search_sim_test SOURCES near_search_sim_test.cpp
+  DEPS quadsag::arm_control quadsag::simnode quadsag::perception opencv_core opencv_imgproc
+       opencv_imgcodecs
+  LABELS sim TIMEOUT 300)

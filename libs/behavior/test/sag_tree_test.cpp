@@ -29,11 +29,12 @@ constexpr int kStepsToReach = 3;
 std::string Units(int32_t bits, bool base) {
   static const char* kArm[] = {"HOME_POSTURE",        "WRIST_CIRCLE", "WRIST_POSITION",
                                "EE_HEIGHT_ROLL",      "EE_LOOK_BACK", "VISUAL_SERVOING",
-                               "WRIST_ADJUST_HEIGHT", "GRASP_POSE"};
+                               "WRIST_ADJUST_HEIGHT", "GRASP_POSE",
+                               "LOOK_NEAR"};
   static const char* kBase[] = {"MAINTAIN_POSE",    "ROTATE_YAW_PI",      "MOVE_FORWARD_DISTANCE",
                                 "ROTATE_YAW_AS_EE", "MOVE_FORWARD_GRASP", "ADJUST_PITCH"};
   std::string s;
-  for (int i = 0; i < (base ? 6 : 8); ++i) {
+  for (int i = 0; i < (base ? 6 : 9); ++i) {
     if (bits & (1 << i)) s += (s.empty() ? "" : "|") + std::string(base ? kBase[i] : kArm[i]);
   }
   return s.empty() ? "-" : s;
@@ -84,7 +85,7 @@ struct FakeArmController {
     st.active_arm_units = c.arm_units;
     st.active_base_units = c.base_units;
     st.reached = 0;
-    for (int b = 0; b < 8; ++b) {
+    for (int b = 0; b < 9; ++b) {
       const bool on = c.arm_units & (1 << b);
       const bool sided = (1 << b) == Cmd::ARM_WRIST_CIRCLE || (1 << b) == Cmd::ARM_EE_LOOK_BACK;
       for (int side : {-1, 1}) {
@@ -201,7 +202,9 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
   ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
   const std::vector<std::string> expected = {
       "arm=- base=MAINTAIN_POSE",  // waiting for the detector to confirm the class
-      "arm=HOME_POSTURE base=MAINTAIN_POSE", "arm=WRIST_CIRCLE|EE_HEIGHT_ROLL base=MAINTAIN_POSE side=left",
+      "arm=HOME_POSTURE base=MAINTAIN_POSE",
+      "arm=LOOK_NEAR base=MAINTAIN_POSE",  // the ground close ahead, below home's view
+      "arm=WRIST_CIRCLE|EE_HEIGHT_ROLL base=MAINTAIN_POSE side=left",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=left",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=right",
       "arm=WRIST_CIRCLE|EE_HEIGHT_ROLL base=MAINTAIN_POSE side=right",

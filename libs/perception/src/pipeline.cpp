@@ -40,6 +40,7 @@ bool DetectionPipeline::Process(const FrameInput& frame, FrameResult* result, st
   result->ranges.assign(n, -1.0);
   depths_.assign(n, 0.0);
   points_C_.resize(n);
+  points_W_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Detection& d = result->detections[i];
     if (d.class_name != tracker_.target_class()) continue;
@@ -58,12 +59,13 @@ bool DetectionPipeline::Process(const FrameInput& frame, FrameResult* result, st
       p_C += offset->second * p_C.normalized();
     depths_[i] = depth->depth;
     points_C_[i] = p_C;
+    points_W_[i] = CameraToWorld(frame.p_WC, frame.quat_WC, p_C);
     // Horizontal distance from the base: what the robot walks; from the camera without B.
     result->ranges[i] = frame.has_base_pose
                             ? (frame.p_BC + frame.quat_BC.normalized() * p_C).head<2>().norm()
                             : p_C.norm();
   }
-  result->track = tracker_.Update(result->detections, result->ranges);
+  result->track = tracker_.Update(result->detections, result->ranges, points_W_);
   result->target_3d_valid = false;
   result->target_depth = 0;
   result->target_center_norm.setZero();
@@ -80,7 +82,7 @@ bool DetectionPipeline::Process(const FrameInput& frame, FrameResult* result, st
   result->target_3d_valid = true;
   result->target_depth = depths_[i];
   result->p_C_target = points_C_[i];
-  result->p_W_target = CameraToWorld(frame.p_WC, frame.quat_WC, result->p_C_target);
+  result->p_W_target = points_W_[i];
   return true;
 }
 

@@ -18,6 +18,7 @@ void TargetTracker::Reset() {
   tracking_ = false;
   frames_since_seen_ = 0;
   last_range_ = -1;
+  has_last_p_W_ = false;
 }
 
 namespace {
@@ -48,10 +49,30 @@ int TargetTracker::NearestInRange(const std::vector<Detection>& detections,
   return best;
 }
 
+int TargetTracker::NearestInSpace(const std::vector<Detection>& detections,
+                                  std::span<const double> ranges,
+                                  std::span<const Eigen::Vector3d> positions_W) const {
+  if (!has_last_p_W_ || config_.gate_m <= 0) return -1;
+  int best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < static_cast<int>(detections.size()); ++i) {
+    if (detections[i].class_name != target_class_ || RangeOf(ranges, i) < 0 ||
+        i >= static_cast<int>(positions_W.size()))
+      continue;
+    const double distance = (positions_W[static_cast<std::size_t>(i)] - last_p_W_).norm();
+    if (distance <= config_.gate_m && distance < best_distance) {
+      best = i;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
 void TargetTracker::StartTrack() {
   tracking_ = true;
   track_id_ = next_track_id_++;
   last_range_ = -1;
+  has_last_p_W_ = false;
 }
 
 int TargetTracker::MostConfident(const std::vector<Detection>& detections) const {
@@ -92,12 +113,14 @@ int TargetTracker::NearestInGate(const std::vector<Detection>& detections) const
 }
 
 TrackResult TargetTracker::Update(const std::vector<Detection>& detections,
-                                  std::span<const double> ranges) {
+                                  std::span<const double> ranges,
+                                  std::span<const Eigen::Vector3d> positions_W) {
   TrackResult result;
   int index = -1;
   const int nearest = NearestInRange(detections, ranges);
   if (tracking_) {
     index = NearestInGate(detections);
+    if (index < 0) index = NearestInSpace(detections, ranges, positions_W);
     // The track's range: this frame's, else the last one (it may be out of view for a moment).
     const double track_range = RangeOf(ranges, index) > 0 ? RangeOf(ranges, index) : last_range_;
     const int best = MostConfident(detections);
@@ -127,7 +150,13 @@ TrackResult TargetTracker::Update(const std::vector<Detection>& detections,
     frames_since_seen_ = 0;
     last_u_ = detections[index].center_u;
     last_v_ = detections[index].center_v;
-    if (RangeOf(ranges, index) > 0) last_range_ = RangeOf(ranges, index);
+    if (RangeOf(ranges, index) > 0) {
+      last_range_ = RangeOf(ranges, index);
+      if (index < static_cast<int>(positions_W.size())) {
+        last_p_W_ = positions_W[static_cast<std::size_t>(index)];
+        has_last_p_W_ = true;
+      }
+    }
   }
   result.seen = index >= 0;
   result.index = index;

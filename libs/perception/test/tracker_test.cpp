@@ -251,6 +251,34 @@ TEST(TargetTrackerTest, NearerByLessThanTheMarginDoesNotTakeTheTrack) {
   EXPECT_EQ(r.track_id, 2);
 }
 
+// The camera turns 150 px between two frames (the near look, a fast servo): the object's world
+// position from depth, 2 cm from where it was, continues the track; another object 0.5 m away does
+// not, and without positions the track is not seen until it is lost.
+TEST(TargetTrackerTest, AWorldPositionNearTheTrackContinuesItOutsideTheImageGate) {
+  TrackerConfig c = Config(60, 3);
+  c.gate_m = 0.15;
+  TargetTracker tracker(c, "ball");
+  const Eigen::Vector3d p(1.0, 0.3, 0.03);
+  const std::vector<Eigen::Vector3d> first_p = {p};
+  const auto first =
+      tracker.Update({Sized("ball", 200, 220, 8, 1.0f)}, std::vector<double>{1.0}, first_p);
+  ASSERT_TRUE(first.seen);
+  const std::vector<Eigen::Vector3d> moved = {p + Eigen::Vector3d(0.02, 0, 0)};
+  auto r = tracker.Update({Sized("ball", 200, 70, 8, 1.0f)}, std::vector<double>{1.0}, moved);
+  ASSERT_TRUE(r.seen);
+  EXPECT_EQ(r.track_id, first.track_id);
+  EXPECT_EQ(r.frames_since_seen, 0);
+  // Another ball, 0.5 m from the track's last position and out of the image gate: not the track.
+  const std::vector<Eigen::Vector3d> other = {p + Eigen::Vector3d(0.5, 0, 0)};
+  r = tracker.Update({Sized("ball", 380, 200, 8, 1.0f)}, std::vector<double>{1.0}, other);
+  EXPECT_FALSE(r.seen);
+  EXPECT_EQ(r.track_id, first.track_id);
+  // Image rules only: the jump is not the track.
+  TargetTracker image_only(c, "ball");
+  image_only.Update({Sized("ball", 200, 220, 8, 1.0f)}, std::vector<double>{1.0});
+  EXPECT_FALSE(image_only.Update({Sized("ball", 200, 70, 8, 1.0f)}, std::vector<double>{1.0}).seen);
+}
+
 // The whole detector step on a synthetic RGBD frame: two red bottles, the farther one (3.0 m)
 // larger in the image and seen alone first; ranges come from depth through the camera's pose in
 // the base frame, and the near one (1.4 m) is chosen as soon as it is in the frame.

@@ -84,7 +84,10 @@ struct YoloConfig {
 };
 
 struct TrackerConfig {
-  double gate_px = 60;         // a detection farther than this from the track is another object
+  double gate_px = 60;  // a detection farther than this from the track is another object
+  // ... unless its world position (from depth) is within this of the track's last one: the
+  // camera may turn faster than gate_px per frame. 0 disables.
+  double gate_m = 0.15;
   int lost_after_frames = 10;  // frames without a detection in the gate before the track is lost
   // Without depth for either: another detection of the class with a box this many times larger
   // (and as confident) is a nearer object, and the track moves to it. 0 disables the switch.
@@ -96,6 +99,7 @@ struct TrackerConfig {
   template <class A>
   void Serialize(A* a) {
     a->Visit("gate_px", &gate_px, config::Bounds{1, 1e4});
+    a->VisitOptional("gate_m", &gate_m, config::Bounds{0.0, 10.0});
     a->Visit("lost_after_frames", &lost_after_frames, config::Bounds{1, 10000});
     a->VisitOptional("nearer_area_ratio", &nearer_area_ratio, config::Bounds{0.0, 1e3});
     a->VisitOptional("nearer_margin", &nearer_margin, config::Bounds{0.0, 10.0});

@@ -72,6 +72,7 @@ class DetectionPipeline {
   std::vector<std::string> class_names_;
   std::vector<double> depths_;             // per detection, m along the axis (0: none)
   std::vector<Eigen::Vector3d> points_C_;  // per detection, the object's centre in C
+  std::vector<Eigen::Vector3d> points_W_;  // ... and in the world
 };
 
 }  // namespace quadsag::perception

@@ -7,7 +7,10 @@
 // With ranges (each detection's distance from the robot, from depth), the nearest object of the
 // class is the target: a new track starts on the nearest one with a range, and a tracked object
 // gives way to another one nearer by more than `nearer_margin`, never to a farther one, however
-// large, confident or early it was.
+// large, confident or early it was. With world positions too, a detection within `gate_m` of the
+// track's last position continues the track when none is in the image gate (the camera turns
+// faster than the gate allows while searching or servoing).
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -38,8 +41,10 @@ class TargetTracker {
   void Reset();
 
   // ranges[i]: distance of detections[i] from the robot (m); <= 0 or not finite, or i past the
-  // end: unknown (no valid depth). Empty: image rules only.
-  TrackResult Update(const std::vector<Detection>& detections, std::span<const double> ranges = {});
+  // end: unknown (no valid depth). Empty: image rules only. positions_W[i]: its position in the
+  // world, used where its range is known (may be empty).
+  TrackResult Update(const std::vector<Detection>& detections, std::span<const double> ranges = {},
+                     std::span<const Eigen::Vector3d> positions_W = {});
 
   const TrackerConfig& config() const { return config_; }
 
@@ -49,6 +54,10 @@ class TargetTracker {
   int NearestInRange(const std::vector<Detection>& detections,
                      std::span<const double> ranges) const;
   int NearestInGate(const std::vector<Detection>& detections) const;
+  // The detection of the class with a known position nearest to the track's last one, within
+  // gate_m; -1 when none.
+  int NearestInSpace(const std::vector<Detection>& detections, std::span<const double> ranges,
+                     std::span<const Eigen::Vector3d> positions_W) const;
   void StartTrack();
 
   TrackerConfig config_;
@@ -60,6 +69,8 @@ class TargetTracker {
   double last_u_ = 0;
   double last_v_ = 0;
   double last_range_ = -1;  // m, the track's last known range (-1: none)
+  bool has_last_p_W_ = false;
+  Eigen::Vector3d last_p_W_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace quadsag::perception
