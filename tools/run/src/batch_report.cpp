@@ -73,6 +73,21 @@ std::string RateCells(const Rate& r) {
   return s;
 }
 
+// runs | fingers closed | displaced | share, for the attempts tables.
+std::string AttemptCells(const Rate& r) {
+  return std::to_string(r.attempt_runs) + " | " + std::to_string(r.closes) + " | " +
+         std::to_string(r.displaced_closes) + " | " +
+         (r.closes > 0 ? Pct(static_cast<double>(r.displaced_closes) / r.closes) + " %"
+                       : std::string("-"));
+}
+
+void AddAttempts(Rate* rate, const RunRecord& run) {
+  if (!run.closes_known) return;
+  ++rate->attempt_runs;
+  rate->closes += run.closes;
+  rate->displaced_closes += run.displaced_closes;
+}
+
 std::vector<std::pair<std::string, int>> ByCount(const std::map<std::string, int>& m) {
   std::vector<std::pair<std::string, int>> v(m.begin(), m.end());
   std::stable_sort(v.begin(), v.end(),
@@ -251,6 +266,9 @@ BatchStats ComputeStats(const std::vector<BatchRow>& rows,
     Rate& k = classes[r.object_class];
     ++k.n;
     k.k += ok;
+    AddAttempts(&s.overall, r.run);
+    AddAttempts(&c, r.run);
+    AddAttempts(&k, r.run);
     if (!ok) {
       ++results[r.run.result];
       ++reasons[r.run.result + ": " + ReasonKind(r.run.reason)];
@@ -321,6 +339,21 @@ std::string ReportTables(const BatchStats& s) {
   o += "Time to grasp (t_grasped, s of sim time, over the " + std::to_string(s.n_grasped_times) +
        " grasped runs): median " + Cell(s.grasp_median) + " s, 90th percentile " +
        Cell(s.grasp_p90) + " s.\n";
+  const Rate& a = s.overall;
+  o += "\nGrasp attempts (SAG_COMMAND: the fingers commanded closed on the grasp pose after a "
+       "reach; displaced: the target more than 1 cm (3D, SIM_TRUTH) from where it was when that "
+       "reach began):\n\n";
+  o += AttemptsLine(a.closes, a.displaced_closes) + " (over " + std::to_string(a.attempt_runs) +
+       " runs";
+  if (a.attempt_runs < a.n)
+    o += "; " + std::to_string(a.n - a.attempt_runs) + " without the counts left out";
+  o += ").\n\n";
+  o += "| category | runs | fingers closed | displaced > 1 cm | share "
+       "|\n|---|---:|---:|---:|---:|\n";
+  for (const Rate& r : s.categories) o += "| " + r.name + " | " + AttemptCells(r) + " |\n";
+  o +=
+      "\n| class | runs | fingers closed | displaced > 1 cm | share |\n|---|---:|---:|---:|---:|\n";
+  for (const Rate& r : s.classes) o += "| " + r.name + " | " + AttemptCells(r) + " |\n";
   return o;
 }
 
@@ -400,12 +433,16 @@ std::string ReportMarkdown(const ReportInput& in) {
   if (failures == 0) o += "None.\n";
 
   o += "\n## Runs\n\n| # | scenario | category | class | result | expected | found | grasped | "
-       "sim s | wall s | rtf | log |\n|---:|---|---|---|---|---|---:|---:|---:|---:|---:|---|\n";
+       "closed / displaced | sim s | wall s | rtf | log |\n"
+       "|---:|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---|\n";
   for (const BatchRow& r : in.rows) {
     o += "| " + std::to_string(r.index) + " | [" + r.run.scenario + "](" + Link(in, r, r.dir) +
          ") | " + r.category + " | " + r.object_class + " | " + r.run.result + " | " +
          r.run.expected + " | " + Cell(r.run.t_found) + " | " + Cell(r.run.t_grasped) + " | " +
-         Fmt("%.1f", r.run.sim_time) + " | " + Fmt("%.1f", r.run.wall_time) + " | " +
+         (r.run.closes_known
+              ? std::to_string(r.run.closes) + " / " + std::to_string(r.run.displaced_closes)
+              : std::string("-")) +
+         " | " + Fmt("%.1f", r.run.sim_time) + " | " + Fmt("%.1f", r.run.wall_time) + " | " +
          Fmt("%.2f", r.run.rtf) + " | " + (r.log_kept ? "kept " : "deleted ") +
          (r.log_bytes >= 0 ? Bytes(static_cast<double>(r.log_bytes)) : "-") + " |\n";
   }

@@ -1,9 +1,9 @@
 #pragma once
 // A benchmark batch's rows, its description (batch.json), the report's numbers (success with
 // 95 % Wilson intervals overall, per category and per class; failures by result and reason;
-// time to grasp; real-time factor; what a kept log costs), report.md, and the checks that let
-// shard folders be merged into one report. No processes, no drawing: unit-tested in
-// test/batch_report_test.cpp on fabricated rows.
+// time to grasp; grasp attempts on a displaced target; real-time factor; what a kept log costs),
+// report.md, and the checks that let shard folders be merged into one report. No processes, no
+// drawing: unit-tested in test/batch_report_test.cpp on fabricated rows.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -77,6 +77,9 @@ struct Rate {
   std::string name;
   int n = 0, k = 0;
   std::optional<Interval> ci;
+  // Grasp attempts, summed over the attempt_runs (<= n) runs whose rows carry the counts
+  // (RunRecord::closes_known): fingers closed after a reach, and of those on a displaced target.
+  int attempt_runs = 0, closes = 0, displaced_closes = 0;
 };
 
 struct BatchStats {
@@ -102,7 +105,8 @@ BatchStats ComputeStats(const std::vector<BatchRow>& rows,
                         const std::vector<std::string>& category_order);
 
 // The tables a whole batch and its merged shards must share: success (overall, per category,
-// per class), failures by result and reason, time to grasp. Markdown.
+// per class), failures by result and reason, time to grasp, grasp attempts on a displaced target
+// (overall, per category, per class). Markdown.
 std::string ReportTables(const BatchStats& stats);
 
 struct ReportInput {

@@ -135,6 +135,7 @@ std::vector<RunRecord> RunJobs(const std::vector<RunJob>& jobs, const RunnerOpti
       r.file = jobs[i].file;
       r.seed = jobs[i].seed;
       r.result = "error";
+      r.closes_known = false;  // nothing was counted
       r.reason = "the run printed no result (" + DescribeWaitStatus(status) +
                  "): " + TailLines(dir + "/run.err", 2);
     }

@@ -2,8 +2,8 @@
 //   quadsag_run run SCENARIO.yaml [--seed N] [--realtime] [--log DIR] [--video] ...
 //   quadsag_run batch FILE[@SEED].. [--jobs N] [--seeds N] [--csv FILE] [--out DIR] ...
 // A run enters its own network namespace, starts quadsag_launch on a graph derived from
-// configs/graphs/sim.yaml, watches SIM_TRUTH / BT_STATUS / HEARTBEAT itself, stops the graph
-// with SIGINT and prints one JSON line. Details: tools/run/README.md.
+// configs/graphs/sim.yaml, watches SIM_TRUTH / BT_STATUS / SAG_COMMAND / HEARTBEAT itself, stops
+// the graph with SIGINT and prints one JSON line. Details: tools/run/README.md.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -34,6 +34,7 @@
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/launcher/graph.hpp"
 #include "quadsag/launcher/launcher.hpp"
+#include "quadsag/sag_command_t.hpp"
 #include "quadsag/scenario/scenario.hpp"
 #include "quadsag/sim_truth_t.hpp"
 #include "run_monitor.hpp"
@@ -61,7 +62,7 @@ stops the graph with SIGINT and prints one JSON line:
   {"scenario":..,"result":"grasped|not_found|lost|approach_failed|grasp_failed|fell|timeout|
    done|error","t_found":..,"t_aligned":..,"t_approached":..,"t_grasped":..,"sim_time":..,
    "wall_time":..,"log":..,"file":..,"seed":..,"expected":..,"pass":..,"rtf":..,"max_lift":..,
-   "reason":..}
+   "closes":..,"displaced_closes":..,"reason":..}
   --log DIR        run folder (default $QUADSAG_RUN_ROOT/run-<name>-<date>-<time>-<pid>):
                    scenario.yaml, graph.yaml, bus.lcmlog, <process>.log, launch.log, result.json
   --seed N         randomisation seed for the simulator (default: the file's)
@@ -320,6 +321,9 @@ struct Listener {
   void OnBt(const lcm::ReceiveBuffer*, const std::string&, const bt_status_t* m) {
     monitor->OnBtStatus(*m);
   }
+  void OnSag(const lcm::ReceiveBuffer*, const std::string&, const sag_command_t* m) {
+    monitor->OnSagCommand(*m);
+  }
   void OnHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const heartbeat_t* m) {
     heartbeat_wall[m->process] = WallNow();
   }
@@ -507,6 +511,9 @@ int Run(const RunOptions& opt) {
   lcm.subscribeFunction("SIM_TRUTH", &OnChecked<sim_truth_t, &Listener::OnTruth>, &listener);
   lcm.subscribeFunction("BT_STATUS", &OnChecked<bt_status_t, &Listener::OnBt>, &listener)
       ->setQueueCapacity(1000);
+  // The grasp attempts (reach, close) against the target's SIM_TRUTH position; 50 Hz.
+  lcm.subscribeFunction("SAG_COMMAND", &OnChecked<sag_command_t, &Listener::OnSag>, &listener)
+      ->setQueueCapacity(200);
   lcm.subscribeFunction("HEARTBEAT", &OnChecked<heartbeat_t, &Listener::OnHeartbeat>, &listener)
       ->setQueueCapacity(200);
 
@@ -646,6 +653,8 @@ int Run(const RunOptions& opt) {
   rec.t_grasped = out.t_grasped;
   rec.sim_time = out.sim_time;
   rec.max_lift = out.max_lift;
+  rec.closes = out.closes;
+  rec.displaced_closes = out.displaced_closes;
   rec.wall_time = WallNow() - wall_start;
   if (listener.first_truth_wall > 0.0 && run_end > listener.first_truth_wall)
     rec.rtf =

@@ -1,7 +1,9 @@
 #include "run_monitor.hpp"
 
+#include <cmath>
 #include <cstdio>
 
+#include "quadsag/arm_command_t.hpp"
 #include "quadsag/bt_transition_t.hpp"
 
 namespace quadsag::run {
@@ -72,12 +74,16 @@ void RunMonitor::OnSimTruth(const sim_truth_t& msg) {
     start_z_.clear();
     for (const auto& o : msg.objects) start_z_.push_back(o.p_W[2]);
   }
+  target_p_.reset();
   for (std::size_t i = 0; i < msg.objects.size(); ++i) {
     const auto& o = msg.objects[i];
+    if (o.name == msg.target_name && !target_p_) target_p_ = {o.p_W[0], o.p_W[1], o.p_W[2]};
     if (o.name != msg.target_name && o.gripper_contacts >= 2 &&
         o.p_W[2] - start_z_[i] >= config_.lift_height)
       out_.held_instead = o.name;
   }
+  // A reach that began before any SIM_TRUTH showed the target starts from this one.
+  if (reach_armed_ && !reach_p_) reach_p_ = target_p_;
 
   if (msg.robot_fallen) {
     Finish(Result::kFell, "the robot fell at " + Seconds(t) + " (phase " +
@@ -152,6 +158,31 @@ void RunMonitor::OnBtStatus(const bt_status_t& msg) {
     tree_success_ = t;
     if (!config_.expect_grasp) Finish(Result::kDone, "the mission tree succeeded at " + Seconds(t));
   }
+}
+
+void RunMonitor::OnSagCommand(const sag_command_t& msg) {
+  if (finished()) return;
+  const bool grasp_pose = (msg.arm_units & sag_command_t::ARM_GRASP_POSE) != 0;
+  const bool reach = grasp_pose && msg.gripper_mode == arm_command_t::GRIPPER_OPEN;
+  const bool close = grasp_pose && msg.gripper_mode == arm_command_t::GRIPPER_CLOSE;
+  if (reach && !was_reach_) {
+    reach_armed_ = true;
+    reach_p_ = target_p_;  // none yet: the next SIM_TRUTH that shows the target
+  }
+  if (close && !was_close_ && reach_armed_) {
+    if (reach_p_ && target_p_) {
+      const auto& a = *reach_p_;
+      const auto& b = *target_p_;
+      const double moved = std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                                     (b[2] - a[2]) * (b[2] - a[2]));
+      ++out_.closes;
+      if (moved > kDisplacedDistance) ++out_.displaced_closes;
+    }
+    reach_armed_ = false;
+    reach_p_.reset();
+  }
+  was_reach_ = reach;
+  was_close_ = close;
 }
 
 void RunMonitor::ClassifyFailure(double t) {

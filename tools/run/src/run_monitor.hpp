@@ -1,13 +1,17 @@
 #pragma once
 // Decides how a scenario run ended from what the bus shows: SIM_TRUTH alone judges the grasp
 // (target lifted by success.lift_height and held for success.hold_time s of sim time) and a fall;
-// BT_STATUS gives the phase times and, when the tree fails, the reason. No I/O: the process
-// feeds it decoded messages and asks whether the run is over (unit-tested on fabricated ones).
+// BT_STATUS gives the phase times and, when the tree fails, the reason; SAG_COMMAND with SIM_TRUTH
+// counts the grasp attempts and those on a target the hand had already displaced. No I/O: the
+// process feeds it decoded messages and asks whether the run is over (unit-tested on fabricated
+// ones).
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/sag_command_t.hpp"
 #include "quadsag/sim_truth_t.hpp"
 
 namespace quadsag::run {
@@ -25,6 +29,9 @@ enum class Result {
   kError,
 };
 const char* ResultName(Result r);  // "grasped", "not_found", ...; "running" for kNone
+
+// m: a close counts as displaced when the target moved more than this (3D) since its reach began.
+inline constexpr double kDisplacedDistance = 0.01;
 
 struct MonitorConfig {
   double lift_height = 0.10;  // m above the start height
@@ -46,6 +53,11 @@ struct Outcome {
   double max_lift = 0.0;                                              // m, highest target lift seen
   std::string last_phase;
   std::string held_instead;  // another object lifted and held (a distractor grasped), if any
+  // Grasp attempts (SAG_COMMAND): the fingers commanded closed on the grasp pose after a reach,
+  // and of those, the closes on a target that had moved more than kDisplacedDistance (SIM_TRUTH,
+  // 3D) since that reach began: the open hand touched it on the way in.
+  int closes = 0;
+  int displaced_closes = 0;
 };
 
 class RunMonitor {
@@ -54,6 +66,12 @@ class RunMonitor {
 
   void OnSimTruth(const sim_truth_t& msg);
   void OnBtStatus(const bt_status_t& msg);
+  // A reach begins on the rising edge of (ARM_GRASP_POSE and GRIPPER_OPEN): the target's position
+  // in the latest SIM_TRUTH is kept (before any SIM_TRUTH showing the target, the next one's).
+  // The rising edge of (ARM_GRASP_POSE and GRIPPER_CLOSE) after a reach is one close, displaced
+  // when the target is now more than kDisplacedDistance from where it was; a close without a
+  // reach since the last close, or with no target position at both ends, is not counted.
+  void OnSagCommand(const sag_command_t& msg);
   // Ends the run as kError (a process died, no traffic, interrupted); the first call wins.
   void Fail(const std::string& reason);
 
@@ -81,6 +99,12 @@ class RunMonitor {
   std::string attempt_phase_;  // search, approach or grasp
   bool attempt_lost_ = false;  // a TargetTracked condition failed in this attempt
   int attempts_ = 0;
+  // Grasp attempts: the target in the latest SIM_TRUTH, the previous SAG_COMMAND's edges, the
+  // position the current reach began at (pending until a SIM_TRUTH shows the target).
+  std::optional<std::array<double, 3>> target_p_;
+  bool was_reach_ = false, was_close_ = false;
+  bool reach_armed_ = false;  // a reach began and no close has ended it yet
+  std::optional<std::array<double, 3>> reach_p_;
 };
 
 }  // namespace quadsag::run

@@ -135,8 +135,11 @@ std::string ToJson(const RunRecord& r) {
   j += ",\"log\":" + (r.log.empty() ? std::string("null") : str(r.log));
   j += ",\"file\":" + str(r.file) + ",\"seed\":" + (r.seed ? std::to_string(*r.seed) : "null");
   j += ",\"expected\":" + str(r.expected) + ",\"pass\":" + (r.pass() ? "true" : "false");
-  j += ",\"rtf\":" + Num(r.rtf) + ",\"max_lift\":" + Num(r.max_lift) +
-       ",\"reason\":" + str(r.reason);
+  j += ",\"rtf\":" + Num(r.rtf) + ",\"max_lift\":" + Num(r.max_lift);
+  if (r.closes_known)
+    j += ",\"closes\":" + std::to_string(r.closes) +
+         ",\"displaced_closes\":" + std::to_string(r.displaced_closes);
+  j += ",\"reason\":" + str(r.reason);
   if (!r.video.empty()) j += ",\"video\":" + str(r.video);
   return j + "}";
 }
@@ -222,6 +225,13 @@ bool FromJson(const std::string& line, RunRecord* r) {
   r->wall_time = d("wall_time").value_or(0.0);
   r->rtf = d("rtf").value_or(0.0);
   r->max_lift = d("max_lift").value_or(0.0);
+  // Older lines have no counts: 0, and known as unknown.
+  r->closes_known = kv.count("closes") && kv["closes"];
+  auto count = [&](const char* k) {
+    return kv.count(k) && kv[k] ? static_cast<int>(std::strtol(kv[k]->c_str(), nullptr, 10)) : 0;
+  };
+  r->closes = count("closes");
+  r->displaced_closes = count("displaced_closes");
   return true;
 }
 
@@ -242,8 +252,15 @@ std::string BatchTable(const std::vector<RunRecord>& runs, double wall_s) {
   int grasped = 0, passed = 0;
   std::map<std::string, int> results;
   std::vector<double> found, aligned, approached, grasp, rtf;
+  int closes = 0, displaced = 0, unknown = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunRecord& r = runs[i];
+    if (r.closes_known) {
+      closes += r.closes;
+      displaced += r.displaced_closes;
+    } else {
+      ++unknown;
+    }
     std::snprintf(
         line, sizeof(line), "%-3zu %-28s %5s %-15s %-15s %7s %7s %7s %7s %7.1f %7.1f %5.2f\n",
         i + 1, r.scenario.c_str(), r.seed ? std::to_string(*r.seed).c_str() : "-", r.result.c_str(),
@@ -276,6 +293,10 @@ std::string BatchTable(const std::vector<RunRecord>& runs, double wall_s) {
          med("grasped", grasp);
   out += "results:";
   for (const auto& [name, count] : results) out += " " + name + " " + std::to_string(count);
+  out += "\n" + AttemptsLine(closes, displaced);
+  if (unknown > 0)
+    out += " (" + std::to_string(unknown) + (unknown == 1 ? " run" : " runs") +
+           " without the counts left out)";
   out += "\n";
   const auto m_rtf = Median(rtf);
   std::snprintf(line, sizeof(line), "median real-time factor %s; batch wall time %.0f s\n",
@@ -293,15 +314,25 @@ std::string BatchCsv(const std::vector<RunRecord>& runs) {
   auto c = [](const std::optional<double>& v) { return v ? Num(*v) : std::string(); };
   std::string out =
       "scenario,file,seed,result,expected,pass,t_found,t_aligned,t_approached,t_grasped,sim_time,"
-      "wall_time,rtf,max_lift,reason,log\n";
+      "wall_time,rtf,max_lift,reason,log,closes,displaced_closes\n";
   for (const RunRecord& r : runs) {
     out += q(r.scenario) + "," + q(r.file) + "," + (r.seed ? std::to_string(*r.seed) : "") + "," +
            r.result + "," + r.expected + "," + (r.pass() ? "1" : "0") + "," + c(r.t_found) + "," +
            c(r.t_aligned) + "," + c(r.t_approached) + "," + c(r.t_grasped) + "," + Num(r.sim_time) +
            "," + Num(r.wall_time) + "," + Num(r.rtf) + "," + Num(r.max_lift) + "," + q(r.reason) +
-           "," + q(r.log) + "\n";
+           "," + q(r.log) + "," +
+           (r.closes_known ? std::to_string(r.closes) + "," + std::to_string(r.displaced_closes)
+                           : std::string(",")) +
+           "\n";
   }
   return out;
+}
+
+std::string AttemptsLine(int closes, int displaced_closes) {
+  return "grasp attempts: " + std::to_string(closes) + " fingers closed, " +
+         std::to_string(displaced_closes) + " of them (" +
+         (closes > 0 ? Num(100.0 * displaced_closes / closes, "%.1f") : std::string("-")) +
+         " %) on a target displaced more than 1 cm since the reach began";
 }
 
 }  // namespace quadsag::run

@@ -37,6 +37,12 @@ struct RunRecord {
   double wall_time = 0.0;
   double rtf = 0.0;  // sim time / wall time while the simulator ran
   double max_lift = 0.0;
+  // Grasp attempts (Outcome::closes, displaced_closes). A line read without the keys (written
+  // before they existed, or no result at all) loads them as 0 with closes_known false, and such a
+  // record is written back without them.
+  int closes = 0;
+  int displaced_closes = 0;
+  bool closes_known = true;
   std::string log;
   std::string video;
   bool pass() const { return !result.empty() && result == expected; }
@@ -51,8 +57,7 @@ std::string JsonEscape(const std::string& s);
 // The keys of a flat JSON object ("key": string | number | true | false | null) with their raw
 // values (strings unescaped, numbers and true/false as written, null as none). False when the
 // line is not one.
-bool ParseFlatJson(const std::string& line,
-                   std::map<std::string, std::optional<std::string>>* out);
+bool ParseFlatJson(const std::string& line, std::map<std::string, std::optional<std::string>>* out);
 
 // The middle value (mean of the two middle ones for an even count); none for no values.
 std::optional<double> Median(std::vector<double> values);
@@ -61,5 +66,9 @@ std::optional<double> Median(std::vector<double> values);
 // and the runs as CSV (header + one row per run).
 std::string BatchTable(const std::vector<RunRecord>& runs, double wall_s);
 std::string BatchCsv(const std::vector<RunRecord>& runs);
+
+// "grasp attempts: N fingers closed, M of them (P %) on a target displaced more than 1 cm since
+// the reach began" (no newline; P "-" without closes): the batch summary's and report's line.
+std::string AttemptsLine(int closes, int displaced_closes);
 
 }  // namespace quadsag::run

@@ -114,6 +114,22 @@ TEST(Rows, RoundTripThroughTheirJsonLine) {
   EXPECT_EQ(back.run.result, "timeout");
   EXPECT_EQ(back.run.reason, r.run.reason);
   EXPECT_DOUBLE_EQ(back.run.sim_time, 90.0);
+  EXPECT_EQ(back.run.closes, 0);
+  EXPECT_TRUE(back.run.closes_known);
+  r.run.closes = 4;
+  r.run.displaced_closes = 1;
+  ASSERT_TRUE(RowFromJson(RowToJson(r), &back));
+  EXPECT_EQ(back.run.closes, 4);
+  EXPECT_EQ(back.run.displaced_closes, 1);
+  // A row of an older batch.jsonl, without the counts: 0 and unknown.
+  ASSERT_TRUE(
+      RowFromJson("{\"scenario\":\"sag_3_front\",\"result\":\"grasped\",\"expected\":\"grasped\","
+                  "\"sim_time\":30.000,\"index\":3,\"category\":\"front\",\"class\":\"box\"}",
+                  &back));
+  EXPECT_EQ(back.index, 3);
+  EXPECT_EQ(back.run.closes, 0);
+  EXPECT_EQ(back.run.displaced_closes, 0);
+  EXPECT_FALSE(back.run.closes_known);
   // A runner's line without an index is not a benchmark row.
   EXPECT_FALSE(RowFromJson(ToJson(r.run), &back));
   EXPECT_FALSE(RowFromJson("{\"scenario\":\"x\",\"result\":\"grasped\",\"index\":-2}", &back));
@@ -206,6 +222,91 @@ TEST(Stats, RatesPerCategoryAndClassFailuresAndTimes) {
       << tables;
   EXPECT_NE(tables.find("| table | 0 | 0 | - | - |"), std::string::npos) << tables;
   EXPECT_NE(tables.find("| timeout | 2 |"), std::string::npos) << tables;
+}
+
+TEST(Stats, GraspAttemptsOnADisplacedTargetOverallPerCategoryAndClass) {
+  std::vector<BatchRow> rows = {
+      Row(0, "front", "bottle", "grasped"), Row(1, "front", "box", "grasp_failed"),
+      Row(2, "behind", "box", "grasped"), Row(3, "behind", "ball", "lost"),
+      Row(4, "front", "box", "grasped")};
+  rows[0].run.closes = 1;  // clean
+  rows[1].run.closes = 3;  // knocked over, then closed twice at the empty spot
+  rows[1].run.displaced_closes = 3;
+  rows[2].run.closes = 2;  // one slip, one clean
+  rows[2].run.displaced_closes = 1;
+  rows[3].run.closes = 0;            // never closed
+  rows[4].run.closes_known = false;  // a row from before the counts: left out
+  rows[4].run.closes = 5;            // (whatever it says)
+  const BatchStats s = ComputeStats(rows, {"front", "table", "behind"});
+  EXPECT_EQ(s.overall.attempt_runs, 4);
+  EXPECT_EQ(s.overall.closes, 6);
+  EXPECT_EQ(s.overall.displaced_closes, 4);
+  ASSERT_EQ(s.categories.size(), 3u);
+  EXPECT_EQ(s.categories[0].attempt_runs, 2);  // front
+  EXPECT_EQ(s.categories[0].closes, 4);
+  EXPECT_EQ(s.categories[0].displaced_closes, 3);
+  EXPECT_EQ(s.categories[1].closes, 0);  // table
+  EXPECT_EQ(s.categories[2].closes, 2);  // behind
+  EXPECT_EQ(s.categories[2].displaced_closes, 1);
+  ASSERT_EQ(s.classes.size(), 3u);
+  EXPECT_EQ(s.classes[0].name, "ball");
+  EXPECT_EQ(s.classes[0].closes, 0);
+  EXPECT_EQ(s.classes[2].name, "box");
+  EXPECT_EQ(s.classes[2].attempt_runs, 2);
+  EXPECT_EQ(s.classes[2].closes, 5);
+  EXPECT_EQ(s.classes[2].displaced_closes, 4);
+  const std::string tables = ReportTables(s);
+  EXPECT_NE(tables.find("grasp attempts: 6 fingers closed, 4 of them (66.7 %) on a target "
+                        "displaced more than 1 cm since the reach began (over 4 runs; 1 without "
+                        "the counts left out)."),
+            std::string::npos)
+      << tables;
+  EXPECT_NE(tables.find("| front | 2 | 4 | 3 | 75.0 % |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| table | 0 | 0 | 0 | - |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| behind | 2 | 2 | 1 | 50.0 % |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| ball | 1 | 0 | 0 | - |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| bottle | 1 | 1 | 0 | 0.0 % |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| box | 2 | 5 | 4 | 80.0 % |"), std::string::npos) << tables;
+
+  // The runs table: each run's counts, "-" without them.
+  ReportInput in;
+  in.meta.benchmark = "sag";
+  in.meta.categories = {"front", "table", "behind"};
+  in.rows = rows;
+  in.report_dir = "/data/b";
+  for (BatchRow& r : in.rows) r.batch_dir = "/data/b";
+  const std::string md = ReportMarkdown(in);
+  EXPECT_NE(md.find(tables), std::string::npos) << md;
+  EXPECT_NE(md.find("| box | grasp_failed | grasped | - | - | 3 / 3 | 30.0 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| box | grasped | grasped | - | 27.0 | - | 30.0 |"), std::string::npos) << md;
+}
+
+TEST(Merge, ShardsSumTheGraspAttempts) {
+  BatchFolder a = Shard("/s1", 1, 2, 4), b = Shard("/s2", 2, 2, 4);
+  a.rows[0].run.closes = 2;  // index 0
+  a.rows[0].run.displaced_closes = 1;
+  a.rows[1].run.closes = 1;  // index 2
+  b.rows[0].run.closes = 4;  // index 1
+  b.rows[0].run.displaced_closes = 3;
+  b.rows[1].run.closes = 1;  // index 3
+  // Through the rows' lines, as a merge reads them.
+  for (BatchFolder* f : {&a, &b})
+    for (BatchRow& r : f->rows) ASSERT_TRUE(RowFromJson(RowToJson(r), &r));
+  BatchMeta meta;
+  std::vector<BatchRow> rows;
+  std::string error;
+  ASSERT_TRUE(MergeShards({b, a}, &meta, &rows, &error)) << error;
+  const BatchStats s = ComputeStats(rows, {"front"});
+  EXPECT_EQ(s.overall.closes, 8);
+  EXPECT_EQ(s.overall.displaced_closes, 4);
+  EXPECT_EQ(s.categories[0].closes, 8);
+  EXPECT_EQ(s.classes[0].displaced_closes, 4);
+  EXPECT_NE(ReportTables(s).find("grasp attempts: 8 fingers closed, 4 of them (50.0 %) on a "
+                                 "target displaced more than 1 cm since the reach began (over 4 "
+                                 "runs)."),
+            std::string::npos)
+      << ReportTables(s);
 }
 
 TEST(Report, LinksAreRelativeToTheReportAndFailuresAreListed) {

@@ -1,8 +1,10 @@
-// The end-of-run rules on fabricated SIM_TRUTH and BT_STATUS streams.
+// The end-of-run rules on fabricated SIM_TRUTH and BT_STATUS streams; the grasp attempts on
+// fabricated SAG_COMMAND and SIM_TRUTH streams.
 #include "run_monitor.hpp"
 
 #include <gtest/gtest.h>
 
+#include "quadsag/arm_command_t.hpp"
 #include "quadsag/bt_transition_t.hpp"
 
 namespace quadsag::run {
@@ -184,6 +186,144 @@ TEST(RunMonitor, AnExperimentTreeEndsDoneOnSuccess) {
   m.OnBtStatus(Bt(3, "approach"));
   m.OnBtStatus(Bt(12, "done", bt_transition_t::SUCCESS));
   EXPECT_EQ(m.outcome().result, Result::kDone);
+}
+
+// SIM_TRUTH with the target "bottle1" at (x, y, z) and a distractor elsewhere (listed first, so
+// the monitor has to pick the target by name).
+sim_truth_t TargetAt(double t, double x, double y, double z) {
+  sim_truth_t s = Truth(t, 0.0, false);
+  s.target_name = "bottle1";
+  object_truth_t d{}, o{};
+  d.name = "box1";
+  d.p_W[0] = 3.0;
+  d.p_W[1] = -2.0;
+  d.p_W[2] = 0.05;
+  o.name = "bottle1";
+  o.p_W[0] = x;
+  o.p_W[1] = y;
+  o.p_W[2] = z;
+  s.objects = {d, o};
+  s.num_objects = 2;
+  return s;
+}
+
+sag_command_t Sag(double t, int32_t arm_units, int8_t gripper) {
+  sag_command_t c{};
+  c.utime = static_cast<int64_t>(t * 1e6);
+  c.arm_units = arm_units;
+  c.gripper_mode = gripper;
+  return c;
+}
+
+constexpr int32_t kGraspPose = sag_command_t::ARM_GRASP_POSE;
+constexpr int8_t kOpen = arm_command_t::GRIPPER_OPEN;
+constexpr int8_t kClose = arm_command_t::GRIPPER_CLOSE;
+constexpr int8_t kHold = arm_command_t::GRIPPER_HOLD;
+
+TEST(GraspAttempts, ACleanAttemptIsOneCloseNotDisplaced) {
+  RunMonitor m({});
+  m.OnSimTruth(TargetAt(10.00, 1.0, 0.2, 0.10));
+  m.OnSagCommand(Sag(10.00, sag_command_t::ARM_WRIST_ADJUST_HEIGHT, kOpen));  // not the reach
+  m.OnSagCommand(Sag(10.02, kGraspPose, kOpen));                              // the reach begins
+  // The object settles by 8.8 mm in 3D (5, 5 and 5.2 mm): under 1 cm.
+  m.OnSimTruth(TargetAt(11.00, 1.005, 0.205, 0.1052));
+  m.OnSagCommand(Sag(11.50, kGraspPose, kOpen));
+  m.OnSagCommand(Sag(12.00, kGraspPose, kClose));
+  m.OnSagCommand(Sag(12.02, kGraspPose, kClose));  // held closed: the same close
+  m.OnSagCommand(Sag(13.00, kGraspPose | sag_command_t::ARM_HOME_POSTURE, kClose));  // lift
+  EXPECT_EQ(m.outcome().closes, 1);
+  EXPECT_EQ(m.outcome().displaced_closes, 0);
+}
+
+TEST(GraspAttempts, ATargetPushedDuringTheReachIsADisplacedClose) {
+  RunMonitor m({});
+  m.OnSimTruth(TargetAt(10.0, 1.0, 0.2, 0.10));
+  m.OnSagCommand(Sag(10.0, kGraspPose, kOpen));
+  m.OnSimTruth(TargetAt(10.5, 1.006, 0.2, 0.10));
+  m.OnSagCommand(Sag(10.5, kGraspPose, kOpen));
+  // Pushed 8 mm in x and 7 mm in z: 10.6 mm in 3D, though each axis alone is under 1 cm.
+  m.OnSimTruth(TargetAt(11.0, 1.008, 0.2, 0.107));
+  m.OnSagCommand(Sag(11.0, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 1);
+  EXPECT_EQ(m.outcome().displaced_closes, 1);
+}
+
+TEST(GraspAttempts, TwoAttemptsEachFromItsOwnReach) {
+  RunMonitor m({});
+  m.OnSimTruth(TargetAt(10.0, 1.0, 0.2, 0.10));
+  m.OnSagCommand(Sag(10.0, kGraspPose, kOpen));
+  m.OnSimTruth(TargetAt(11.0, 1.05, 0.2, 0.10));  // knocked 5 cm away
+  m.OnSagCommand(Sag(11.0, kGraspPose, kClose));
+  // The close fails; the arm re-observes above the spot, then reaches for the object where it
+  // now is. That reach starts from 1.05: the second close, 4 mm on, is clean.
+  m.OnSagCommand(Sag(11.5, sag_command_t::ARM_WRIST_ADJUST_HEIGHT, kOpen));
+  m.OnSimTruth(TargetAt(12.0, 1.05, 0.2, 0.10));
+  m.OnSagCommand(Sag(12.0, kGraspPose, kOpen));
+  m.OnSimTruth(TargetAt(13.0, 1.054, 0.2, 0.10));
+  m.OnSagCommand(Sag(13.0, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 2);
+  EXPECT_EQ(m.outcome().displaced_closes, 1);
+
+  // Straight from close to open on the grasp pose is a new reach too.
+  m.OnSagCommand(Sag(14.0, kGraspPose, kOpen));
+  m.OnSimTruth(TargetAt(14.5, 1.054, 0.2, 0.12));  // 2 cm up
+  m.OnSagCommand(Sag(15.0, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 3);
+  EXPECT_EQ(m.outcome().displaced_closes, 2);
+}
+
+TEST(GraspAttempts, ACloseWithoutAReachIsNotCounted) {
+  RunMonitor m({});
+  m.OnSimTruth(TargetAt(10.0, 1.0, 0.2, 0.10));
+  // Closed on the grasp pose with no reach before it (e.g. a tree that starts at the close).
+  m.OnSagCommand(Sag(10.0, kGraspPose, kHold));
+  m.OnSagCommand(Sag(10.5, kGraspPose, kClose));
+  // The fingers closed without the grasp pose: not a grasp attempt either.
+  m.OnSagCommand(Sag(11.0, sag_command_t::ARM_HOME_POSTURE, kOpen));
+  m.OnSagCommand(Sag(11.5, sag_command_t::ARM_HOME_POSTURE, kClose));
+  EXPECT_EQ(m.outcome().closes, 0);
+  // A reach, its close, then a second close edge (close, hold, close) with no new reach.
+  m.OnSagCommand(Sag(12.0, kGraspPose, kOpen));
+  m.OnSimTruth(TargetAt(12.5, 1.03, 0.2, 0.10));
+  m.OnSagCommand(Sag(13.0, kGraspPose, kClose));
+  m.OnSagCommand(Sag(13.5, kGraspPose, kHold));
+  m.OnSagCommand(Sag(14.0, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 1);
+  EXPECT_EQ(m.outcome().displaced_closes, 1);
+}
+
+TEST(GraspAttempts, SagCommandBeforeAnySimTruth) {
+  RunMonitor m({});
+  // A close with no SIM_TRUTH at all cannot be judged: not counted, and no crash.
+  m.OnSagCommand(Sag(0.0, kGraspPose, kOpen));
+  m.OnSagCommand(Sag(0.5, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 0);
+  EXPECT_FALSE(m.has_truth());
+  // A reach that begins before the first SIM_TRUTH starts from that first one (1.00), not from
+  // the origin: the close 3 mm on is clean.
+  m.OnSagCommand(Sag(1.0, kGraspPose, kOpen));
+  m.OnSimTruth(TargetAt(1.02, 1.0, 0.2, 0.10));
+  m.OnSimTruth(TargetAt(1.50, 1.003, 0.2, 0.10));
+  m.OnSagCommand(Sag(1.5, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 1);
+  EXPECT_EQ(m.outcome().displaced_closes, 0);
+  // SIM_TRUTH without the target (no name to match): the reach has no start, its close is not
+  // counted.
+  sim_truth_t none = TargetAt(2.0, 1.0, 0.2, 0.10);
+  none.target_name = "";
+  m.OnSimTruth(none);
+  m.OnSagCommand(Sag(2.0, kGraspPose, kOpen));
+  m.OnSagCommand(Sag(2.5, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 1);
+}
+
+TEST(GraspAttempts, NothingCountsAfterTheRunEnded) {
+  RunMonitor m({});
+  m.OnSimTruth(TargetAt(1.0, 1.0, 0.2, 0.10));
+  m.Fail("interrupted");
+  m.OnSagCommand(Sag(1.0, kGraspPose, kOpen));
+  m.OnSagCommand(Sag(2.0, kGraspPose, kClose));
+  EXPECT_EQ(m.outcome().closes, 0);
 }
 
 }  // namespace

@@ -92,6 +92,43 @@ TEST(ResultLine, RoundTripsWithNullsAndEscapes) {
   EXPECT_FALSE(FromJson("quadsag_run: oops", &back));
 }
 
+TEST(ResultLine, CarriesTheGraspAttemptsAndOldLinesLoadWithout) {
+  RunRecord r;
+  r.scenario = "box_left_ground";
+  r.result = "grasp_failed";
+  r.max_lift = 0.012;
+  r.closes = 3;
+  r.displaced_closes = 2;
+  const std::string line = ToJson(r);
+  EXPECT_NE(line.find("\"max_lift\":0.012,\"closes\":3,\"displaced_closes\":2,\"reason\":"),
+            std::string::npos)
+      << line;
+  RunRecord back;
+  ASSERT_TRUE(FromJson(line, &back));
+  EXPECT_EQ(back.closes, 3);
+  EXPECT_EQ(back.displaced_closes, 2);
+  EXPECT_TRUE(back.closes_known);
+  EXPECT_EQ(ToJson(back), line);
+
+  // A result.json from before the counts: loads, as 0, known to be unknown, and is written back
+  // without them (a merge does not invent zeros).
+  const std::string old =
+      "{\"scenario\":\"bottle_ground\",\"result\":\"grasped\",\"t_found\":4.100,"
+      "\"t_aligned\":6.000,\"t_approached\":12.300,\"t_grasped\":21.700,\"sim_time\":24.700,"
+      "\"wall_time\":80.200,\"log\":null,\"file\":\"configs/scenarios/bottle_ground.yaml\","
+      "\"seed\":null,\"expected\":\"grasped\",\"pass\":true,\"rtf\":0.410,\"max_lift\":0.150,"
+      "\"reason\":\"target lifted\"}";
+  RunRecord o;
+  o.closes = 7;  // overwritten
+  ASSERT_TRUE(FromJson(old, &o));
+  EXPECT_EQ(o.result, "grasped");
+  EXPECT_DOUBLE_EQ(*o.t_grasped, 21.7);
+  EXPECT_EQ(o.closes, 0);
+  EXPECT_EQ(o.displaced_closes, 0);
+  EXPECT_FALSE(o.closes_known);
+  EXPECT_EQ(ToJson(o).find("closes"), std::string::npos) << ToJson(o);
+}
+
 TEST(Batch, MediansRatesAndCsv) {
   EXPECT_FALSE(Median({}));
   EXPECT_DOUBLE_EQ(*Median({3, 1, 2}), 2.0);
@@ -113,11 +150,27 @@ TEST(Batch, MediansRatesAndCsv) {
       << t;
   EXPECT_NE(t.find("found      5.0 s (n=2)"), std::string::npos) << t;
   EXPECT_NE(t.find("results: grasped 1 lost 1 not_found 1"), std::string::npos) << t;
+  EXPECT_NE(t.find("grasp attempts: 0 fingers closed, 0 of them (- %) on a target displaced"),
+            std::string::npos)
+      << t;
+  runs[0].closes = 1;
+  runs[1].closes = 3;
+  runs[1].displaced_closes = 2;
+  runs[2].closes_known = false;  // an older line: left out, whatever it holds
+  runs[2].closes = 9;
+  const std::string t2 = BatchTable(runs, 100);
+  EXPECT_NE(t2.find("grasp attempts: 4 fingers closed, 2 of them (50.0 %) on a target displaced "
+                    "more than 1 cm since the reach began (1 run without the counts left out)\n"),
+            std::string::npos)
+      << t2;
   const std::string csv = BatchCsv(runs);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "scenario,file,seed,result,expected,pass,t_found,t_aligned,t_approached,t_grasped,"
-            "sim_time,wall_time,rtf,max_lift,reason,log");
+            "sim_time,wall_time,rtf,max_lift,reason,log,closes,displaced_closes");
   EXPECT_NE(csv.find("\"b\",\"\",,lost,grasped,0,6.000,,,,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",\"\",\"\",3,2\n"), std::string::npos) << csv;  // b: reason, log, counts
+  EXPECT_NE(csv.find("\"c\",\"\",,not_found,not_found,1,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.substr(csv.rfind(",\"\",\"\",")), ",\"\",\"\",,\n") << csv;  // c: unknown
 }
 
 }  // namespace
