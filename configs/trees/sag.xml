@@ -4,7 +4,9 @@
   Entries in {braces} are set from the supervisor options (SagOptions) at start:
   target_class, grasp_class, detect_max_age_msec, lost_timeout_msec, grasp_timeout_msec,
   max_grasps, max_grasp_attempts, max_search_rotations, max_reacquisitions, ee_object_distance,
-  yaw_tolerance. The subtrees share the main blackboard (_autoremap).
+  yaw_tolerance, target_tolerance (YAML key target_moved_tolerance), reobserve_timeout_msec
+  (reobserve_timeout_s), hold_verify_msec (hold_verify_s). The subtrees share the main
+  blackboard (_autoremap).
 -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
   <BehaviorTree ID="SAG">
@@ -76,9 +78,24 @@
     </ReactiveSequence>
   </BehaviorTree>
 
-  <!-- Detect the grasp class, request grasps, then try the candidates best first. -->
+  <!-- Detect the grasp class and request grasps (far view), then attempts, each of which:
+       - from the second attempt on, looks again first (WristAboveGrasp: the wrist back above the
+         last grasp, the camera servoing; a fresh sighting; a new request): a failed close, a
+         reach timeout or a drop never leads to an old view's next candidate at an empty spot;
+       - places the base for the best candidate, then looks again from the close view (the wrist
+         camera above the object) and takes that view's best candidate (the far one stays when
+         the close view gives none), placing the base again for it (quick when in place);
+       - reaches, closes, lifts and holds the object up for hold_verify_msec before it counts.
+       While the base is placed, a fresh 3D sighting farther than target_tolerance from the
+       grasp means the object moved: the grasp phase fails with target_moved set, and the
+       Reacquire loop searches and approaches it again.
+       SagOptions YAML keys (the supervisor's config file): grasp_reply_timeout_s,
+       max_grasps, max_grasp_attempts, target_moved_tolerance (m), reobserve_timeout_s,
+       hold_verify_s, lift_height, gripper_force, empty_gripper_opening. -->
   <BehaviorTree ID="Grasp">
     <Sequence name="Grasp">
+      <SetBlackboard name="ClearMoved" value="false" output_key="{target_moved}"/>
+      <SetBlackboard name="ClearRetry" value="false" output_key="{grasp_retry}"/>
       <ReactiveSequence name="Prepare">
         <TargetVisible name="TargetTracked" within_msec="{lost_timeout_msec}"/>
         <Sequence name="DetectAndRequest">
@@ -88,31 +105,85 @@
           </Timeout>
         </Sequence>
       </ReactiveSequence>
-      <RetryUntilSuccessful name="Candidates" num_attempts="{max_grasp_attempts}">
-        <Sequence name="Attempt">
-          <NextGraspCandidate index="{grasp_index}"/>
-          <!-- The grasp is in the world frame: placing the base and the wrist for it needs no
-               fresh sighting (the camera may lose a small object while the wrist moves down). -->
-          <Timeout name="PlaceTimeout" msec="20000">
-            <Sequence name="PlaceBase">
-              <WristAdjustHeight/>
-              <MoveForwardGrasp/>
-              <AdjustPitch/>
-            </Sequence>
-          </Timeout>
-          <!-- A candidate the arm cannot reach in time is given up for the next one. -->
-          <Timeout name="ReachTimeout" msec="12000">
-            <ReachGrasp/>
-          </Timeout>
-          <Timeout name="CloseTimeout" msec="3000">
-            <CloseGripper/>
-          </Timeout>
-          <Timeout name="LiftTimeout" msec="8000">
-            <Lift/>
-          </Timeout>
-          <ObjectInGripper name="VerifyHeld"/>
-        </Sequence>
+      <RetryUntilSuccessful name="Attempts" num_attempts="{max_grasp_attempts}">
+        <Fallback name="AttemptUnlessMoved">
+          <Sequence name="Attempt">
+            <Fallback name="FreshCandidates">
+              <CheckBool name="FirstAttempt" value="{grasp_retry}" expected="false"/>
+              <Sequence name="Reobserve">
+                <Timeout name="ReobserveTimeout" msec="20000">
+                  <WristAboveGrasp/>
+                </Timeout>
+                <HoldPlacement name="HoldForRetryView">
+                  <Sequence name="RetryView">
+                    <Timeout name="RetrySightingTimeout" msec="{reobserve_timeout_msec}">
+                      <WaitForSighting name="RetrySighting"/>
+                    </Timeout>
+                    <Timeout name="RetryReplyTimeout" msec="{grasp_timeout_msec}">
+                      <RequestGrasps name="RetryRequest" class="{grasp_class}" max_grasps="{max_grasps}"/>
+                    </Timeout>
+                  </Sequence>
+                </HoldPlacement>
+              </Sequence>
+            </Fallback>
+            <SetBlackboard name="MarkRetry" value="true" output_key="{grasp_retry}"/>
+            <SelectBestGrasp index="{grasp_index}"/>
+            <!-- The grasp is in the world frame: placing the base and the wrist needs no
+                 sighting (the camera may lose a small object while the wrist moves down), but a
+                 sighting away from the grasp ends the phase. -->
+            <ReactiveSequence name="PlaceUnlessMoved">
+              <TargetNearGrasp tolerance="{target_tolerance}" within_msec="{detect_max_age_msec}" moved="{target_moved}"/>
+              <Sequence name="PlaceAndLook">
+                <Timeout name="PlaceTimeout" msec="20000">
+                  <Sequence name="PlaceBase">
+                    <WristAdjustHeight/>
+                    <MoveForwardGrasp/>
+                    <AdjustPitch/>
+                  </Sequence>
+                </Timeout>
+                <!-- Without a close-view candidate the base stays as placed for the far one:
+                     standing up to re-place it moves the view (the centroid by up to 7 cm). -->
+                <ForceSuccess name="LookAgain">
+                  <Sequence name="CloseView">
+                    <HoldPlacement name="HoldForCloseView">
+                      <Sequence name="CloseViewRequest">
+                        <Timeout name="CloseSightingTimeout" msec="{reobserve_timeout_msec}">
+                          <WaitForSighting name="CloseSighting"/>
+                        </Timeout>
+                        <Timeout name="CloseReplyTimeout" msec="{grasp_timeout_msec}">
+                          <RequestGrasps name="CloseRequest" class="{grasp_class}" max_grasps="{max_grasps}"/>
+                        </Timeout>
+                      </Sequence>
+                    </HoldPlacement>
+                    <SelectBestGrasp name="BestCloseView" index="{grasp_index}"/>
+                    <Timeout name="ReplaceTimeout" msec="20000">
+                      <Sequence name="PlaceForCloseView">
+                        <MoveForwardGrasp name="MoveForwardCloseView"/>
+                        <AdjustPitch name="AdjustPitchCloseView"/>
+                      </Sequence>
+                    </Timeout>
+                  </Sequence>
+                </ForceSuccess>
+              </Sequence>
+            </ReactiveSequence>
+            <!-- A candidate the arm cannot reach in time is given up (and the view renewed). -->
+            <Timeout name="ReachTimeout" msec="12000">
+              <ReachGrasp/>
+            </Timeout>
+            <Timeout name="CloseTimeout" msec="3000">
+              <CloseGripper/>
+            </Timeout>
+            <Timeout name="LiftTimeout" msec="8000">
+              <Lift/>
+            </Timeout>
+            <HoldLifted msec="{hold_verify_msec}"/>
+            <ObjectInGripper name="VerifyHeld"/>
+          </Sequence>
+          <!-- A moved object ends the attempts (and the phase, below). -->
+          <CheckBool name="StopIfMoved" value="{target_moved}" expected="true"/>
+        </Fallback>
       </RetryUntilSuccessful>
+      <CheckBool name="TargetStayed" value="{target_moved}" expected="false"/>
     </Sequence>
   </BehaviorTree>
 
@@ -139,6 +210,20 @@
     <Action ID="ReachGrasp"/>
     <Action ID="CloseGripper"/>
     <Action ID="Lift"/>
+    <Action ID="HoldLifted">
+      <input_port name="msec" type="int" default="1500">time the lifted object must stay held</input_port>
+    </Action>
+    <Action ID="WristAboveGrasp"/>
+    <Action ID="WaitForSighting"/>
+    <Action ID="SelectBestGrasp">
+      <output_port name="index" type="int">the best candidate of a reply not used yet</output_port>
+    </Action>
+    <Condition ID="TargetNearGrasp">
+      <input_port name="tolerance" type="double" default="0.07">m, how far the target may move</input_port>
+      <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
+      <output_port name="moved" type="bool">set true when it fails</output_port>
+    </Condition>
+    <Decorator ID="HoldPlacement"/>
     <Action ID="SetDetectorTarget">
       <input_port name="class" type="string">object class</input_port>
     </Action>

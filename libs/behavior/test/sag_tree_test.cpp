@@ -2,8 +2,6 @@
 // reaches each commanded unit after a few ticks, a fake detector and a fake grasp generator.
 #include <gtest/gtest.h>
 
-#include "quadsag/testing/allocation_counter.hpp"
-
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
@@ -16,6 +14,7 @@
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/base_command_t.hpp"
 #include "quadsag/behavior/sag/sag_supervisor.hpp"
+#include "quadsag/testing/allocation_counter.hpp"
 
 // Allocations are counted by quadsag::testing (linked into this test).
 
@@ -29,8 +28,7 @@ constexpr int kStepsToReach = 3;
 std::string Units(int32_t bits, bool base) {
   static const char* kArm[] = {"HOME_POSTURE",        "WRIST_CIRCLE", "WRIST_POSITION",
                                "EE_HEIGHT_ROLL",      "EE_LOOK_BACK", "VISUAL_SERVOING",
-                               "WRIST_ADJUST_HEIGHT", "GRASP_POSE",
-                               "LOOK_NEAR"};
+                               "WRIST_ADJUST_HEIGHT", "GRASP_POSE",   "LOOK_NEAR"};
   static const char* kBase[] = {"MAINTAIN_POSE",    "ROTATE_YAW_PI",      "MOVE_FORWARD_DISTANCE",
                                 "ROTATE_YAW_AS_EE", "MOVE_FORWARD_GRASP", "ADJUST_PITCH"};
   std::string s;
@@ -49,7 +47,8 @@ std::string Describe(const sag_command_t& c) {
   if (c.gait == base_command_t::GAIT_TROT) s += " trot";
   if (c.gripper_mode == arm_command_t::GRIPPER_OPEN) s += " open";
   if (c.gripper_mode == arm_command_t::GRIPPER_CLOSE) s += " close";
-  if (c.has_grasp) s += " grasp#" + std::to_string(static_cast<int>(c.grasp.p_W_tcp[0]));
+  // Candidate k of reply r is #(10 r + k), carried in its score.
+  if (c.has_grasp) s += " grasp#" + std::to_string(static_cast<int>(c.grasp.score));
   // The lift: the grasp point raised straight up, the old point as its pre-grasp.
   if (c.has_grasp && c.grasp.p_W_pregrasp[0] == c.grasp.p_W_tcp[0] &&
       c.grasp.p_W_pregrasp[1] == c.grasp.p_W_tcp[1] &&
@@ -126,13 +125,47 @@ class SagTreeTest : public ::testing::Test {
     options.grasp_class = "ball_handle";
     detections.target_class.reserve(64);
     grasps.grasps.resize(3);
-    for (int i = 0; i < 3; ++i) grasps.grasps[i].p_W_tcp[0] = i + 1;  // candidate #1, #2, #3
   }
   void Create() {
     std::string error;
-    sup =
-        SagSupervisor::CreateFromFile(options, QUADSAG_SOURCE_DIR "/configs/trees/sag.xml", &error);
+    sup = SagSupervisor::CreateFromFile(options, tree_path, &error);
     ASSERT_NE(sup, nullptr) << error;
+  }
+  // The reply to request r (1-based): candidates #(10 r + 1..3), 2 cm apart around grasp_at.
+  void MakeReply(const grasp_request_t& req, int r) {
+    grasps.request_id = req.request_id;
+    grasps.success = grasp_reply_success && !failing_requests.count(r);
+    grasps.num_grasps = 3;
+    for (int i = 0; i < 3; ++i) {
+      grasp_t& g = grasps.grasps[static_cast<std::size_t>(i)];
+      g.score = 10 * r + i + 1;
+      g.p_W_tcp[0] = grasp_at[0] + 0.02 * i;
+      g.p_W_tcp[1] = grasp_at[1];
+      g.p_W_tcp[2] = grasp_at[2];
+      g.p_W_pregrasp[0] = g.p_W_tcp[0];
+      g.p_W_pregrasp[1] = g.p_W_tcp[1];
+      g.p_W_pregrasp[2] = g.p_W_tcp[2] + 0.10;
+      g.quat_WG[0] = 1;
+    }
+    have_reply = !silent_requests.count(r);
+  }
+  // The tracked target's 3D position in the detections (world frame).
+  void SeeAt(double x, double y, double z) {
+    detections.target_3d_valid = true;
+    detections.p_W_target[0] = x;
+    detections.p_W_target[1] = y;
+    detections.p_W_target[2] = z;
+  }
+  // Steps until the command is `line` (true) or max_steps pass.
+  bool StepUntilCommand(const std::string& line, int max_steps = 2000) {
+    for (int i = 0; i < max_steps; ++i) {
+      StepOnce();
+      if (log.back() == line) return true;
+    }
+    return false;
+  }
+  std::size_t LogIndex(const std::string& line) const {
+    return static_cast<std::size_t>(std::find(log.begin(), log.end(), line) - log.begin());
   }
 
   // One 50 Hz step of the whole loop. Only Step itself is counted for allocations.
@@ -153,10 +186,7 @@ class SagTreeTest : public ::testing::Test {
     if (out.has_detector_target) detections.target_class = out.detector_target.class_name;
     if (out.has_grasp_request) {
       ++grasp_requests;
-      grasps.request_id = out.grasp_request.request_id;
-      grasps.success = grasp_reply_success;
-      grasps.num_grasps = 3;
-      have_reply = true;
+      MakeReply(out.grasp_request, grasp_requests);
       last_request = out.grasp_request;
     }
     const std::string d = Describe(out.command);
@@ -176,6 +206,7 @@ class SagTreeTest : public ::testing::Test {
     return std::find(log.begin(), log.end(), line) != log.end();
   }
 
+  std::string tree_path = QUADSAG_SOURCE_DIR "/configs/trees/sag.xml";
   SagOptions options;
   std::unique_ptr<SagSupervisor> sup;
   FakeArmController arm;
@@ -184,6 +215,10 @@ class SagTreeTest : public ::testing::Test {
   grasp_request_t last_request{};
   bool have_reply = false;
   bool grasp_reply_success = true;
+  std::set<int> failing_requests;  // replies (1-based) that report failure
+  std::set<int> silent_requests;   // requests never answered
+  // Where the fake generator puts its grasps: 1.2 m ahead, on a 6 cm high object.
+  double grasp_at[3] = {1.20, 0.10, 0.06};
   bool seen_on_right = false;
   int grasp_requests = 0;
   int64_t t = 1'000'000'000;
@@ -209,22 +244,27 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=right",
       "arm=WRIST_CIRCLE|EE_HEIGHT_ROLL base=MAINTAIN_POSE side=right",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=left",
-      "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=right", "arm=HOME_POSTURE base=ROTATE_YAW_PI trot",
+      "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=right",
+      "arm=HOME_POSTURE base=ROTATE_YAW_PI trot",
       // Approach.
       "arm=WRIST_POSITION|VISUAL_SERVOING base=ROTATE_YAW_AS_EE trot",
       "arm=WRIST_POSITION|VISUAL_SERVOING base=MOVE_FORWARD_DISTANCE|ROTATE_YAW_AS_EE trot",
-      // Grasp: detector switch and grasp request hold the robot.
+      // Grasp: detector switch and grasp request (far view) hold the robot.
       "arm=- base=MAINTAIN_POSE",
-      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MAINTAIN_POSE open grasp#1",
-      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#1",
-      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#1",
-      "arm=GRASP_POSE base=ADJUST_PITCH open grasp#1",
-      "arm=GRASP_POSE base=ADJUST_PITCH close grasp#1",
-      "arm=GRASP_POSE base=ADJUST_PITCH close grasp#1 lift",
-      "arm=- base=MAINTAIN_POSE close",  // done: hold the object
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MAINTAIN_POSE open grasp#11",
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11",
+      // Pitched, then held so while the close view is requested ...
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#11",
+      // ... whose best candidate replaces the far ones: placed for it again.
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#21",
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21",
+      "arm=GRASP_POSE base=ADJUST_PITCH open grasp#21",
+      "arm=GRASP_POSE base=ADJUST_PITCH close grasp#21",
+      // Lift, hold up, done: the pose, the stance and the grip are kept.
+      "arm=GRASP_POSE base=ADJUST_PITCH close grasp#21 lift",
   };
   EXPECT_EQ(log, expected);
-  EXPECT_EQ(grasp_requests, 1);
+  EXPECT_EQ(grasp_requests, 2) << "far view, then close view";
   EXPECT_EQ(last_request.target_class, "ball_handle");
   EXPECT_EQ(last_request.max_grasps, 5);
   EXPECT_EQ(detections.target_class, "ball_handle") << "detector switched to the grasp class";
@@ -232,10 +272,12 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
   EXPECT_EQ(sup->tree().root_status(), NodeStatus::kSuccess);
   EXPECT_EQ(sup->tree().tick_errors(), 0) << sup->tree().last_tick_error();
   EXPECT_EQ(step_allocations, 0) << "Step allocated";
-  // Finished: no more ticks, the robot is held.
+  // Finished: no more ticks, the robot holds the object up where it lifted it.
   const SagOutputs& after = StepOnce();
   EXPECT_EQ(after.phase, Phase::kDone);
   EXPECT_TRUE(after.transitions.empty());
+  EXPECT_EQ(Describe(after.command), "arm=GRASP_POSE base=ADJUST_PITCH close grasp#21 lift");
+  EXPECT_EQ(after.command.gait, int8_t{base_command_t::GAIT_STAND});
 }
 
 TEST_F(SagTreeTest, WalkUsesConfiguredDistanceAndTrot) {
@@ -303,17 +345,167 @@ TEST_F(SagTreeTest, StuckPlacementWithoutSightingReturnsToSearch) {
   EXPECT_EQ(detections.target_class, "ball") << "the search looks for the target class again";
 }
 
-TEST_F(SagTreeTest, FailedGraspRetriesWithNextCandidate) {
+// A close on nothing (the hand knocked the object away) is followed by a new view: the wrist
+// back above the failed grasp with the trunk still pitched, a fresh sighting, a new request,
+// and the next attempt uses that reply; the far or close view's second candidate is never
+// tried.
+TEST_F(SagTreeTest, FailedCloseReobservesAndRequestsAgain) {
   Create();
   arm.object_visible = true;
   arm.holds = {false, true};  // the first close grips nothing
   ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
-  EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#1"));
-  EXPECT_TRUE(LogHas("arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MAINTAIN_POSE open grasp#2"));
-  EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#2"));
-  EXPECT_FALSE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#3"));
+  const std::string failed_close = "arm=GRASP_POSE base=ADJUST_PITCH close grasp#21";
+  const std::string reobserve =
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21";
+  ASSERT_TRUE(LogHas(failed_close));
+  const std::size_t close_at = LogIndex(failed_close);
+  ASSERT_LT(close_at + 1, log.size());
+  EXPECT_EQ(log[close_at + 1], reobserve) << "the wrist rises above the failed grasp";
+  // Request 3 is the retry's view, request 4 its close view.
+  EXPECT_EQ(grasp_requests, 4);
+  EXPECT_TRUE(
+      LogHas("arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#31"));
+  EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#41"));
+  for (const std::string& l : log) {
+    EXPECT_EQ(l.find("grasp#12"), std::string::npos) << l;
+    EXPECT_EQ(l.find("grasp#22"), std::string::npos) << l;
+  }
   EXPECT_EQ(arm.closes, 2);
-  EXPECT_EQ(grasp_requests, 1) << "the retry uses the candidates already received";
+  EXPECT_EQ(step_allocations, 0);
+}
+
+// Nothing seen from the re-observation pose: the retry does not fall back on the old
+// candidates; the attempts run out and the robot searches again.
+TEST_F(SagTreeTest, RetryWithoutSightingNeverUsesOldCandidates) {
+  options.max_grasp_attempts = 3;
+  options.max_reacquisitions = 1;
+  options.reobserve_timeout_s = 1.0;
+  Create();
+  arm.object_visible = true;
+  arm.holds = {false};
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH close grasp#21"));
+  arm.object_visible = false;  // knocked out of view
+  ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kFailed; }, 3000));
+  EXPECT_EQ(arm.closes, 1) << "no close without a fresh view";
+  EXPECT_EQ(grasp_requests, 2) << "no request without a fresh sighting";
+  int reaches = 0;
+  for (const std::string& l : log) reaches += l.rfind("arm=GRASP_POSE", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(reaches, 2) << "the one reach and its close";
+}
+
+// The close view's request failing or unanswered keeps the far view's best candidate, and
+// the base stays placed for it (no second walk).
+TEST_F(SagTreeTest, CloseViewWithoutReplyKeepsFarCandidate) {
+  for (const bool silent : {false, true}) {
+    SCOPED_TRACE(silent ? "no reply" : "failure reply");
+    failing_requests.clear();
+    silent_requests.clear();
+    (silent ? silent_requests : failing_requests).insert(2);
+    grasp_requests = 0;
+    have_reply = false;
+    log.clear();
+    arm = FakeArmController{};
+    Create();
+    arm.object_visible = true;
+    const int64_t start = t;
+    ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
+    EXPECT_EQ(grasp_requests, 2);
+    EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#11"));
+    EXPECT_FALSE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+    int walks = 0;
+    for (const std::string& l : log) walks += l.find("MOVE_FORWARD_GRASP") != std::string::npos;
+    EXPECT_EQ(walks, 1);
+    EXPECT_LT(t - start, 60'000'000);
+  }
+}
+
+// The close view: requested only once the base is placed (pitched) and the target was seen
+// from there, and its best candidate replaces the far view's before the reach.
+TEST_F(SagTreeTest, CloseViewRequestReplacesFarCandidates) {
+  Create();
+  arm.object_visible = true;
+  arm.blocked = {Cmd::BASE_ADJUST_PITCH << 16};  // the trunk still pitching
+  ASSERT_TRUE(
+      StepUntilCommand("arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#11"));
+  for (int i = 0; i < 50; ++i) StepOnce();
+  EXPECT_EQ(grasp_requests, 1) << "no close view before the base is placed";
+  arm.object_visible = false;  // not seen once placed: no request yet
+  arm.blocked.clear();
+  for (int i = 0; i < 25; ++i) StepOnce();
+  EXPECT_EQ(grasp_requests, 1) << "the close view needs a fresh sighting";
+  EXPECT_EQ(log.back(), "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#11")
+      << "the placement is held while waiting";
+  arm.object_visible = true;
+  ASSERT_TRUE(StepUntil([&](const SagOutputs&) { return grasp_requests == 2; }, 10));
+  EXPECT_EQ(last_request.target_class, "ball_handle");
+  ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
+  EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+  EXPECT_FALSE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH open grasp#11"));
+  EXPECT_EQ(step_allocations, 0);
+}
+
+// The object seen away from the grasp while the base is placed for it: the grasp phase ends
+// (no reach, no close) and the robot searches and approaches it again. Measured in the
+// in-process mission: a grasp along a lying bottle 6.9 cm from its centroid, and a still
+// object's centroid moving by up to 4.5 cm with the view; neither, nor no sighting at all,
+// aborts at the 7 cm tolerance.
+TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
+  options.target_moved_tolerance = 0.07;
+  Create();
+  arm.object_visible = true;
+  const double along = 0.069;  // the centroid from the grasp's tool centre, when selected
+  SeeAt(grasp_at[0] + along, grasp_at[1], grasp_at[2]);
+  arm.blocked = {Cmd::BASE_MOVE_FORWARD_GRASP << 16};  // a long walk to the grasp
+  ASSERT_TRUE(StepUntilCommand(
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11"));
+  SeeAt(grasp_at[0] + along - 0.044, grasp_at[1] + 0.006, grasp_at[2] + 0.03);  // the view
+  for (int i = 0; i < 50; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  detections.target_3d_valid = false;
+  arm.object_visible = false;
+  for (int i = 0; i < 50; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  arm.object_visible = true;
+  SeeAt(grasp_at[0] + along + 0.06, grasp_at[1] + 0.04, grasp_at[2]);  // 7.2 cm: it moved
+  const SagOutputs& o = StepOnce();
+  EXPECT_EQ(o.phase, Phase::kSearch) << "back to the search at once";
+  EXPECT_EQ(o.command.base_units & Cmd::BASE_MOVE_FORWARD_GRASP, 0);
+  EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), true);
+  EXPECT_FALSE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH open grasp#11"));
+  EXPECT_EQ(arm.closes, 0);
+  // Search, approach and a new grasp phase, at the new place.
+  grasp_at[0] += 0.06;
+  grasp_at[1] += 0.04;
+  arm.blocked.clear();
+  ASSERT_TRUE(StepUntil([](const SagOutputs& out) { return out.phase == Phase::kDone; }));
+  EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), false);
+  EXPECT_EQ(arm.closes, 1);
+  EXPECT_EQ(step_allocations, 0);
+}
+
+// A slip during the held lift fails the attempt (not done): the robot looks again and
+// grasps anew. Without a slip the lift is held hold_verify_s before done.
+TEST_F(SagTreeTest, DropDuringHoldFailsTheAttempt) {
+  options.hold_verify_s = 1.5;
+  Create();
+  arm.object_visible = true;
+  const std::string lifted = "arm=GRASP_POSE base=ADJUST_PITCH close grasp#21 lift";
+  ASSERT_TRUE(StepUntilCommand(lifted));
+  for (int i = 0; i < 40; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  arm.st.object_in_gripper = false;  // slipped out 0.8 s into the hold
+  arm.st.gripper_opening = 0.0;
+  StepOnce();
+  EXPECT_EQ(log.back(), "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21")
+      << "re-observing";
+  const std::size_t retry_from = log.size();
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH close grasp#41 lift"));
+  int lift_ticks = 0;
+  while (StepOnce().phase == Phase::kGrasp) ++lift_ticks;
+  EXPECT_EQ(sup->Step({}, t).phase, Phase::kDone);
+  EXPECT_GE(lift_ticks, 75 - 5) << "1.5 s held at 50 Hz (less the lift itself)";
+  EXPECT_LE(lift_ticks, 75 + 5);
+  EXPECT_EQ(grasp_requests, 4);
+  EXPECT_GT(log.size(), retry_from);
+  EXPECT_EQ(arm.closes, 2);
+  EXPECT_EQ(step_allocations, 0);
 }
 
 TEST_F(SagTreeTest, AllCandidatesFailingIsBoundedAndSearchesAgain) {
@@ -372,6 +564,15 @@ TEST_F(SagTreeTest, BadOptionsAndTreeErrors) {
   bad.target_class = "";
   EXPECT_EQ(SagSupervisor::CreateFromText(bad, "<root/>", "x.xml", &error), nullptr);
   EXPECT_EQ(error, "SagOptions: target_class must not be empty");
+  bad = options;
+  bad.target_moved_tolerance = 0.0;
+  EXPECT_EQ(SagSupervisor::CreateFromText(bad, "<root/>", "x.xml", &error), nullptr);
+  EXPECT_EQ(error, "SagOptions: target_moved_tolerance must be a positive distance");
+  bad = options;
+  bad.reobserve_timeout_s = 0.1;
+  bad.detection_max_age_s = 0.3;
+  EXPECT_EQ(SagSupervisor::CreateFromText(bad, "<root/>", "x.xml", &error), nullptr);
+  EXPECT_EQ(error, "SagOptions: reobserve_timeout_s must not be shorter than detection_max_age_s");
   EXPECT_EQ(SagSupervisor::CreateFromText(
                 options,
                 "<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Walk side=\"left\"/>"

@@ -15,7 +15,14 @@ constexpr int32_t Bit(int32_t b) {
   return b;
 }  // ARM_STATUS.reached carries base bits << 16
 
-enum class Completion { kReached, kAtSideLimit, kYawAligned, kObjectGrasped, kLifted };
+enum class Completion {
+  kReached,
+  kAtSideLimit,
+  kYawAligned,
+  kObjectGrasped,
+  kLifted,
+  kHeldFor  // the object still in the gripper after the node's `msec`
+};
 
 struct UnitSpec {
   int32_t arm_units = 0;
@@ -28,6 +35,48 @@ struct UnitSpec {
   bool has_side = false;
   bool lift = false;  // the grasp pose raised by SagOptions::lift_height, from the grasp itself
 };
+
+bool HasGrasp(const SagContext& ctx) {
+  return ctx.grasp_index >= 0 && ctx.grasp_index < ctx.num_grasps;
+}
+
+bool FreshTarget3d(const SagContext& ctx, int64_t within_us) {
+  return ctx.has_target_3d && ctx.now_us - ctx.target_3d_us <= within_us;
+}
+
+// Selects candidate `index` and notes where the target was seen relative to it.
+void SelectGrasp(SagContext* ctx, int index) {
+  ctx->grasp_index = index;
+  ctx->grasp_target_offset = {0.0, 0.0};
+  const int64_t within_us = std::llround(ctx->options.detection_max_age_s * 1e6);
+  if (!FreshTarget3d(*ctx, within_us)) return;
+  const grasp_t& g = ctx->grasps[static_cast<std::size_t>(index)];
+  ctx->grasp_target_offset = {ctx->p_W_target[0] - g.p_W_tcp[0], ctx->p_W_target[1] - g.p_W_tcp[1]};
+}
+
+// ORs a unit's contribution into this tick's SAG_COMMAND.
+void EmitUnits(SagContext* ctx, const UnitSpec& spec, Side side, double distance) {
+  Cmd& cmd = ctx->out->command;
+  cmd.arm_units |= spec.arm_units;
+  cmd.base_units |= spec.base_units;
+  if (spec.has_side) cmd.side = static_cast<int8_t>(side);
+  if (spec.gait == base_command_t::GAIT_TROT) cmd.gait = spec.gait;
+  if (spec.gripper_mode != arm_command_t::GRIPPER_HOLD) {
+    cmd.gripper_mode = spec.gripper_mode;
+    cmd.gripper_force = ctx->options.gripper_force;
+  }
+  if (spec.base_units & Cmd::BASE_MOVE_FORWARD_DISTANCE) cmd.ee_object_distance = distance;
+  if (spec.uses_grasp && HasGrasp(*ctx)) {
+    cmd.has_grasp = true;
+    cmd.grasp = ctx->grasps[static_cast<std::size_t>(ctx->grasp_index)];
+    if (spec.lift) {
+      // A straight Cartesian lift at the grasp speed: the old grasp point is the "pre-grasp"
+      // of the raised one. A joint-space move would swing the object out of the fingers.
+      for (int i = 0; i < 3; ++i) cmd.grasp.p_W_pregrasp[i] = cmd.grasp.p_W_tcp[i];
+      cmd.grasp.p_W_tcp[2] += ctx->options.lift_height;
+    }
+  }
+}
 
 class UnitAction : public StatefulActionNode {
  public:
@@ -45,10 +94,10 @@ class UnitAction : public StatefulActionNode {
     if (FindPort("ee_object_distance") && !GetInput("ee_object_distance", &distance_)) {
       return NodeStatus::kFailure;
     }
-    if (spec_.uses_grasp && (ctx_->grasp_index < 0 || ctx_->grasp_index >= ctx_->num_grasps)) {
-      return NodeStatus::kFailure;  // no grasp selected
-    }
+    if (FindPort("msec") && !GetInput("msec", &msec_)) return NodeStatus::kFailure;
+    if (spec_.uses_grasp && !HasGrasp(*ctx_)) return NodeStatus::kFailure;  // none selected
     start_ee_height_ = ctx_->has_arm_status ? ctx_->arm_status.p_W_ee[2] : 0.0;
+    start_us_ = ctx_->now_us;
     Emit();
     return NodeStatus::kRunning;
   }
@@ -62,28 +111,7 @@ class UnitAction : public StatefulActionNode {
   void OnHalted() override {}  // it stops contributing units from the next command on
 
  private:
-  void Emit() {
-    Cmd& cmd = ctx_->out->command;
-    cmd.arm_units |= spec_.arm_units;
-    cmd.base_units |= spec_.base_units;
-    if (spec_.has_side) cmd.side = static_cast<int8_t>(side_);
-    if (spec_.gait == base_command_t::GAIT_TROT) cmd.gait = spec_.gait;
-    if (spec_.gripper_mode != arm_command_t::GRIPPER_HOLD) {
-      cmd.gripper_mode = spec_.gripper_mode;
-      cmd.gripper_force = ctx_->options.gripper_force;
-    }
-    if (spec_.base_units & Cmd::BASE_MOVE_FORWARD_DISTANCE) cmd.ee_object_distance = distance_;
-    if (spec_.uses_grasp) {
-      cmd.has_grasp = true;
-      cmd.grasp = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
-      if (spec_.lift) {
-        // A straight Cartesian lift at the grasp speed: the old grasp point is the "pre-grasp"
-        // of the raised one. A joint-space move would swing the object out of the fingers.
-        for (int i = 0; i < 3; ++i) cmd.grasp.p_W_pregrasp[i] = cmd.grasp.p_W_tcp[i];
-        cmd.grasp.p_W_tcp[2] += ctx_->options.lift_height;
-      }
-    }
-  }
+  void Emit() { EmitUnits(ctx_, spec_, side_, distance_); }
 
   NodeStatus Evaluate() const {
     if (!ctx_->has_arm_status) return NodeStatus::kRunning;
@@ -108,6 +136,10 @@ class UnitAction : public StatefulActionNode {
                 st.p_W_ee[2] - start_ee_height_ >= kLiftFraction * ctx_->options.lift_height)
                    ? NodeStatus::kSuccess
                    : NodeStatus::kRunning;
+      case Completion::kHeldFor:
+        if (!st.object_in_gripper) return NodeStatus::kFailure;  // dropped while held up
+        return ctx_->now_us - start_us_ >= int64_t{msec_} * 1000 ? NodeStatus::kSuccess
+                                                                 : NodeStatus::kRunning;
       case Completion::kObjectGrasped:
         if (st.object_in_gripper) return NodeStatus::kSuccess;
         if (st.gripper_opening <= ctx_->options.empty_gripper_opening) {
@@ -123,6 +155,8 @@ class UnitAction : public StatefulActionNode {
   // 15 of the 20 cm: once done, the supervisor holds the joints, and the arm sags a little.
   static constexpr double kLiftFraction = 0.75;
   int64_t start_sequence_ = 0;
+  int64_t start_us_ = 0;
+  int msec_ = 0;
   double start_ee_height_ = 0;
   Side side_ = Side::kLeft;
   double yaw_tolerance_ = 0.05;
@@ -148,6 +182,96 @@ class TargetVisible : public ConditionNode {
 
  private:
   SagContext* ctx_;
+};
+
+// FAILURE (and moved = true) when a fresh 3D sighting of the target is farther than
+// `tolerance` (horizontally) from where it was seen relative to the selected grasp's tool
+// centre when the grasp was selected: the object moved away from the spot the grasp was
+// computed for. SUCCESS otherwise, also while the target is not seen (the close view loses
+// small objects) and without a selected grasp.
+class TargetNearGrasp : public ConditionNode {
+ public:
+  TargetNearGrasp(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<double>("tolerance", 0.07, "m, how far the target may move"),
+            InputPort<int>("within_msec", 300, "max age of the 3D sighting"),
+            OutputPort<bool>("moved", "set true when it fails")};
+  }
+
+ protected:
+  NodeStatus Check() override {
+    double tolerance = 0;
+    int within = 0;
+    if (!GetInput("tolerance", &tolerance) || !GetInput("within_msec", &within)) {
+      return NodeStatus::kFailure;
+    }
+    if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_)) {
+      return NodeStatus::kSuccess;
+    }
+    const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
+    const double d = std::hypot(ctx_->p_W_target[0] - g.p_W_tcp[0] - ctx_->grasp_target_offset[0],
+                                ctx_->p_W_target[1] - g.p_W_tcp[1] - ctx_->grasp_target_offset[1]);
+    if (d <= tolerance) return NodeStatus::kSuccess;
+    SetOutput("moved", true);
+    return NodeStatus::kFailure;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+// RUNNING until the target is seen in a camera frame taken after the node started: a view
+// from where the robot is now (the timeout is a Timeout decorator in the tree).
+class WaitForSighting : public StatefulActionNode {
+ public:
+  WaitForSighting(const NodeConfig& c, SagContext* ctx) : StatefulActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() { return {}; }
+
+ protected:
+  NodeStatus OnStart() override {
+    start_us_ = ctx_->now_us;
+    return NodeStatus::kRunning;
+  }
+  NodeStatus OnRunning() override {
+    return ctx_->last_seen_us >= start_us_ ? NodeStatus::kSuccess : NodeStatus::kRunning;
+  }
+  void OnHalted() override {}
+
+ private:
+  SagContext* ctx_;
+  int64_t start_us_ = 0;
+};
+
+// Keeps the robot placed for the selected grasp while its child runs (a view or a grasp request
+// takes a while): the wrist above the grasp with the camera servoing on the target, the trunk
+// crouched and pitched for it, the gripper open. Contributes only while the child is RUNNING,
+// so the node after it starts from a command without these units.
+class HoldPlacement : public DecoratorNode {
+ public:
+  HoldPlacement(const NodeConfig& c, SagContext* ctx, UnitSpec spec)
+      : DecoratorNode(c), ctx_(ctx), spec_(spec) {}
+  static PortList ProvidedPorts() { return {}; }
+
+ protected:
+  NodeStatus Tick() override {
+    if (!HasGrasp(*ctx_)) {
+      child_->HaltNode();
+      return NodeStatus::kFailure;
+    }
+    const NodeStatus s = child_->ExecuteTick();
+    if (s != NodeStatus::kRunning) {
+      child_->HaltNode();
+      return s;
+    }
+    // The child may have replaced the candidates (a reply taken): the placement follows the
+    // grasp selected now, if any.
+    if (HasGrasp(*ctx_)) EmitUnits(ctx_, spec_, Side::kLeft, ctx_->options.ee_object_distance);
+    return s;
+  }
+
+ private:
+  SagContext* ctx_;
+  UnitSpec spec_;
 };
 
 class ObjectInGripper : public ConditionNode {
@@ -219,7 +343,9 @@ class SetDetectorTarget : public StatefulActionNode {
 };
 
 // Sends one GRASP_REQUEST and waits for the GRASP_CANDIDATES with its request id; FAILURE on a
-// failure reply or an empty one (the timeout is a Timeout decorator in the tree).
+// failure reply or an empty one (the timeout is a Timeout decorator in the tree). A successful
+// reply replaces the candidates (none selected: SelectBestGrasp takes its best); otherwise
+// the current ones and the selection stay.
 class RequestGrasps : public StatefulActionNode {
  public:
   RequestGrasps(const NodeConfig& c, SagContext* ctx) : StatefulActionNode(c), ctx_(ctx) {}
@@ -245,14 +371,19 @@ class RequestGrasps : public StatefulActionNode {
     ctx_->out->has_grasp_request = true;
     ctx_->pending_request_id = req.request_id;
     ctx_->reply_received = false;
-    ctx_->num_grasps = 0;
-    ctx_->grasp_index = -1;
     return NodeStatus::kRunning;
   }
   NodeStatus OnRunning() override {
     if (!ctx_->reply_received) return NodeStatus::kRunning;
     ctx_->pending_request_id = 0;
-    return ctx_->reply_success ? NodeStatus::kSuccess : NodeStatus::kFailure;
+    if (!ctx_->reply_success) return NodeStatus::kFailure;
+    const int n = ctx_->num_reply_grasps;
+    for (int i = 0; i < n; ++i) {
+      ctx_->grasps[static_cast<std::size_t>(i)] = ctx_->reply_grasps[static_cast<std::size_t>(i)];
+    }
+    ctx_->num_grasps = n;
+    ctx_->grasp_index = -1;
+    return NodeStatus::kSuccess;
   }
   void OnHalted() override { ctx_->pending_request_id = 0; }
 
@@ -271,7 +402,29 @@ class NextGraspCandidate : public ActionNode {
  protected:
   NodeStatus Tick() override {
     if (ctx_->grasp_index + 1 >= ctx_->num_grasps) return NodeStatus::kFailure;
-    ++ctx_->grasp_index;
+    SelectGrasp(ctx_, ctx_->grasp_index + 1);
+    SetOutput("index", ctx_->grasp_index);
+    return NodeStatus::kSuccess;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+// Selects the best candidate of a reply not used yet; FAILURE when the current candidates have
+// been tried already (or there are none): a retry must look again first, never take the next
+// candidate of an old view.
+class SelectBestGrasp : public ActionNode {
+ public:
+  SelectBestGrasp(const NodeConfig& c, SagContext* ctx) : ActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {OutputPort<int>("index", "index of the selected candidate")};
+  }
+
+ protected:
+  NodeStatus Tick() override {
+    if (ctx_->grasp_index != -1 || ctx_->num_grasps < 1) return NodeStatus::kFailure;
+    SelectGrasp(ctx_, 0);
     SetOutput("index", ctx_->grasp_index);
     return NodeStatus::kSuccess;
   }
@@ -343,8 +496,7 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   unit("HomePosture",
        {Bit(Cmd::ARM_HOME_POSTURE), 0, Bit(Cmd::ARM_HOME_POSTURE), Completion::kReached}, {});
   // The near search posture: the camera down at the ground 0.7-1.3 m ahead, below home's view.
-  unit("LookNear", {Bit(Cmd::ARM_LOOK_NEAR), 0, Bit(Cmd::ARM_LOOK_NEAR), Completion::kReached},
-       {});
+  unit("LookNear", {Bit(Cmd::ARM_LOOK_NEAR), 0, Bit(Cmd::ARM_LOOK_NEAR), Completion::kReached}, {});
   // The end-effector keeps its height and roll while the wrist circles, so the camera looks
   // ahead again after a look-back.
   unit("WristCircle",
@@ -404,6 +556,33 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
        {Bit(Cmd::ARM_GRASP_POSE), Bit(Cmd::BASE_ADJUST_PITCH), Bit(Cmd::ARM_GRASP_POSE),
         Completion::kLifted, base_command_t::GAIT_STAND, AC::GRIPPER_CLOSE, true, false, true},
        {});
+  // The lifted pose kept for `msec`: a grip that lets the object slip fails here, not after
+  // the mission was reported done.
+  unit("HoldLifted",
+       {Bit(Cmd::ARM_GRASP_POSE), Bit(Cmd::BASE_ADJUST_PITCH), 0, Completion::kHeldFor,
+        base_command_t::GAIT_STAND, AC::GRIPPER_CLOSE, true, false, true},
+       {InputPort<int>("msec", 1500, "time the lifted object must stay in the gripper")});
+  // Re-observation before a retry: the wrist back above the last grasp (the camera servoing on
+  // the target), the trunk kept crouched and pitched; done when both are there.
+  const UnitSpec placed{
+      Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT) | kServo,
+      Bit(Cmd::BASE_ADJUST_PITCH),
+      Bit(Cmd::ARM_WRIST_ADJUST_HEIGHT) | (Bit(Cmd::BASE_ADJUST_PITCH) << kBaseShift),
+      Completion::kReached,
+      base_command_t::GAIT_STAND,
+      AC::GRIPPER_OPEN,
+      true};
+  unit("WristAboveGrasp", placed, {});
+  {
+    NodeManifest m{"HoldPlacement", NodeKind::kDecorator, {}, 1, 1};
+    factory->RegisterBuilder(std::move(m),
+                             [ctx, placed](const NodeConfig& c) -> std::unique_ptr<TreeNode> {
+                               return std::make_unique<HoldPlacement>(c, ctx, placed);
+                             });
+  }
+  factory->Register<TargetNearGrasp>("TargetNearGrasp", ctx);
+  factory->Register<WaitForSighting>("WaitForSighting", ctx);
+  factory->Register<SelectBestGrasp>("SelectBestGrasp", ctx);
   factory->Register<TargetVisible>("TargetVisible", ctx);
   factory->Register<ObjectInGripper>("ObjectInGripper", ctx);
   factory->Register<CheckBool>("CheckBool");

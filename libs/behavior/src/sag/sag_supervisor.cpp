@@ -49,6 +49,20 @@ bool SagOptions::IsValid(std::string* error) const {
     return fail("detection_max_age_s must not exceed object_lost_timeout_s");
   }
   if (max_grasp_attempts > max_grasps) return fail("max_grasp_attempts exceeds max_grasps");
+  // Bounds hold for YAML; options built in code are checked here.
+  if (!(target_moved_tolerance > 0.0) || !std::isfinite(target_moved_tolerance)) {
+    return fail("target_moved_tolerance must be a positive distance");
+  }
+  if (!(reobserve_timeout_s > 0.0) || !std::isfinite(reobserve_timeout_s)) {
+    return fail("reobserve_timeout_s must be positive");
+  }
+  if (!(hold_verify_s >= 0.0) || !std::isfinite(hold_verify_s)) {
+    return fail("hold_verify_s must not be negative");
+  }
+  // A camera frame must be able to arrive within the wait.
+  if (reobserve_timeout_s < detection_max_age_s) {
+    return fail("reobserve_timeout_s must not be shorter than detection_max_age_s");
+  }
   return true;
 }
 
@@ -116,6 +130,9 @@ bool SagSupervisor::Init(const SagOptions& options, std::string_view xml, const 
   set_int("max_reacquisitions", options.max_reacquisitions);
   set_double("ee_object_distance", options.ee_object_distance);
   set_double("yaw_tolerance", options.yaw_tolerance);
+  set_double("target_tolerance", options.target_moved_tolerance);
+  set_int("reobserve_timeout_msec", ms(options.reobserve_timeout_s));
+  set_int("hold_verify_msec", ms(options.hold_verify_s));
   if (!ok) {
     if (error)
       *error = source + ": blackboard entry '" + bad + "' has the wrong type for its option";
@@ -137,6 +154,12 @@ void SagSupervisor::Absorb(const SagInputs& in) {
       c.last_class_confirmed_us = c.now_us;
       if (d.has_target && d.frames_since_seen == 0) {
         c.last_seen_us = d.utime;
+        if (d.target_3d_valid && std::isfinite(d.p_W_target[0]) && std::isfinite(d.p_W_target[1]) &&
+            std::isfinite(d.p_W_target[2])) {
+          for (int i = 0; i < 3; ++i) c.p_W_target[static_cast<std::size_t>(i)] = d.p_W_target[i];
+          c.has_target_3d = true;
+          c.target_3d_us = d.utime;
+        }
         // Side in the base frame when 3D is known (y > 0 is left); else from the image
         // (x > 0 is right of centre, camera assumed level).
         bool from_3d = false;
@@ -162,9 +185,8 @@ void SagSupervisor::Absorb(const SagInputs& in) {
     const int n =
         std::clamp(std::min<int>(g.num_grasps, static_cast<int>(g.grasps.size())), 0, kMaxGrasps);
     for (int i = 0; i < n; ++i)
-      c.grasps[static_cast<std::size_t>(i)] = g.grasps[static_cast<std::size_t>(i)];
-    c.num_grasps = n;
-    c.grasp_index = -1;
+      c.reply_grasps[static_cast<std::size_t>(i)] = g.grasps[static_cast<std::size_t>(i)];
+    c.num_reply_grasps = n;
     c.reply_received = true;
     c.reply_success = g.success && n > 0;
   }
@@ -191,12 +213,29 @@ const SagOutputs& SagSupervisor::Step(const SagInputs& inputs, int64_t utime) {
   context_.now_us = utime;
   Absorb(inputs);
   BeginCommand(utime);
+  const bool was_finished = finished_;
   if (!finished_) {
     out_.root_status = tree_.Tick(utime);
     out_.transitions = tree_.transitions();
     if (IsCompleted(out_.root_status)) finished_ = true;
   } else {
     out_.transitions = {};
+  }
+  if (finished_ && !was_finished && out_.root_status == NodeStatus::kSuccess) {
+    // The tree ended holding an object up (the grasp pose with the gripper closed): keep that
+    // pose and the trunk's stance. Standing up and levelling the trunk under a joint hold
+    // raises the hand by some 30 cm at once, and a ball slips out.
+    const sag_command_t& last = last_command_;
+    holding_pose_ = (last.arm_units & sag_command_t::ARM_GRASP_POSE) != 0 && last.has_grasp &&
+                    last.gripper_mode == arm_command_t::GRIPPER_CLOSE;
+  }
+  if (finished_ && holding_pose_) {
+    sag_command_t& cmd = out_.command;
+    cmd.arm_units = last_command_.arm_units;
+    cmd.base_units = last_command_.base_units;
+    cmd.gait = base_command_t::GAIT_STAND;
+    cmd.has_grasp = true;
+    cmd.grasp = last_command_.grasp;
   }
   // No running base unit: hold the base where it is.
   if (out_.command.base_units == 0) out_.command.base_units = sag_command_t::BASE_MAINTAIN_POSE;
@@ -206,6 +245,7 @@ const SagOutputs& SagSupervisor::Step(const SagInputs& inputs, int64_t utime) {
     if (out_.phase == Phase::kDone) out_.command.gripper_mode = arm_command_t::GRIPPER_CLOSE;
   } else {
     out_.phase = context_.phase;
+    last_command_ = out_.command;  // fixed-size message: a plain copy
   }
   return out_;
 }

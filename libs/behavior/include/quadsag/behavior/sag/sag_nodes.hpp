@@ -9,10 +9,13 @@
 //
 //   HomePosture, WristCircle(side), LookBack(side), RotateBasePi, Align(yaw_tolerance),
 //   Walk(ee_object_distance), WristAdjustHeight, MoveForwardGrasp, AdjustPitch, ReachGrasp,
-//   CloseGripper(gripper_force, empty_opening), Lift
-//   TargetVisible(within_msec), ObjectInGripper, CheckBool(value, expected)
+//   CloseGripper(gripper_force, empty_opening), Lift, HoldLifted(msec), WristAboveGrasp
+//   TargetVisible(within_msec), ObjectInGripper, CheckBool(value, expected),
+//   TargetNearGrasp(tolerance, within_msec, moved)
 //   SetDetectorTarget(class), RequestGrasps(class, max_grasps), NextGraspCandidate,
-//   SearchSides(first, second), Phase(phase) [decorator]
+//   SelectBestGrasp, WaitForSighting, SearchSides(first, second),
+//   Phase(phase) [decorator], HoldPlacement [decorator: keeps the grasp placement while its
+//   child runs]
 #include "quadsag/behavior/factory.hpp"
 #include "quadsag/behavior/sag/sag_types.hpp"
 

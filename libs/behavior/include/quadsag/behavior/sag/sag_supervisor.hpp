@@ -25,7 +25,8 @@ class SagSupervisor {
   SagSupervisor& operator=(const SagSupervisor&) = delete;
 
   // One supervisor tick at robot time utime (us). No allocation, no system call. Once the tree
-  // has finished (done or failed) the tree is no longer ticked and the command holds the robot.
+  // has finished (done or failed) the tree is no longer ticked and the command holds the robot
+  // (done holding an object up: in that grasp pose and stance, the gripper closed).
   const SagOutputs& Step(const SagInputs& inputs, int64_t utime);
 
   const Tree& tree() const { return tree_; }
@@ -45,6 +46,8 @@ class SagSupervisor {
   SagOutputs out_;
   bool finished_ = false;
   int64_t sequence_ = 0;
+  sag_command_t last_command_{};  // of the latest tick before the tree finished
+  bool holding_pose_ = false;     // done with an object held up: last_command_'s pose is kept
 };
 
 }  // namespace quadsag::behavior::sag

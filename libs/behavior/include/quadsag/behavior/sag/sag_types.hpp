@@ -39,6 +39,16 @@ struct SagOptions {
   double gripper_force = 40.0;           // N
   double lift_height = 0.20;             // m, the grasped object is raised this much
   double empty_gripper_opening = 0.004;  // m, gripper closed below this holds nothing
+  // m: a fresh 3D sighting this far (horizontally) from where the target was seen relative to
+  // the selected grasp when it was selected, while the base is placed for it: the object moved,
+  // the grasp phase ends and the robot approaches it again. Measured in-process on 16 benchmark
+  // draws: a still object's centroid moves with the view by up to 4.5 cm (3.5 typical for
+  // boxes, 2.5 for bottles, 1.5 for balls); one sliding at 0.19 m/s passes 7 cm in 0.3 s.
+  double target_moved_tolerance = 0.07;
+  // s: how long a re-observation (close view, retry) waits for a fresh sighting.
+  double reobserve_timeout_s = 2.0;
+  // s: the lifted pose is held this long, then the object must still be in the gripper.
+  double hold_verify_s = 1.5;
 
   template <class A>
   void Serialize(A* a) {
@@ -56,6 +66,9 @@ struct SagOptions {
     a->VisitOptional("gripper_force", &gripper_force, config::Bounds{0.0, 200.0});
     a->VisitOptional("lift_height", &lift_height, config::Bounds{0.0, 1.0});
     a->VisitOptional("empty_gripper_opening", &empty_gripper_opening, config::Bounds{0.0, 0.085});
+    a->VisitOptional("target_moved_tolerance", &target_moved_tolerance, config::Bounds{0.01, 1.0});
+    a->VisitOptional("reobserve_timeout_s", &reobserve_timeout_s, config::Bounds{0.1, 30.0});
+    a->VisitOptional("hold_verify_s", &hold_verify_s, config::Bounds{0.0, 10.0});
   }
   bool IsValid(std::string* error) const;
 };
@@ -93,14 +106,26 @@ struct SagContext {
   int64_t last_class_confirmed_us = -1;  // latest DETECTIONS reporting detector_class
   int64_t last_seen_us = -1;             // frame time the target was last seen
   Side last_seen_side = Side::kLeft;
+  // The latest fresh 3D sighting of the tracked target (world frame) and its frame time.
+  bool has_target_3d = false;
+  std::array<double, 3> p_W_target{};
+  int64_t target_3d_us = -1;
   // Grasp request / reply.
   int64_t next_request_id = 1;
   int64_t pending_request_id = 0;
   bool reply_received = false;
   bool reply_success = false;
+  // The reply is kept apart until RequestGrasps takes it: a failed request keeps the selected
+  // candidate (and the units that use it) as it was.
+  std::array<grasp_t, kMaxGrasps> reply_grasps{};
+  int num_reply_grasps = 0;
   std::array<grasp_t, kMaxGrasps> grasps{};
   int num_grasps = 0;
   int grasp_index = -1;
+  // Horizontal offset of the target's sighting from the selected grasp's tool centre when it was
+  // selected (x, y; zero without a fresh sighting then): a grasp along a lying bottle is some
+  // centimetres from the centroid without the bottle having moved.
+  std::array<double, 2> grasp_target_offset{};
   // Outputs under construction.
   SagOutputs* out = nullptr;
   Phase phase = Phase::kSearch;
