@@ -472,8 +472,9 @@ TEST(GraspSim, SuccessPerClass) {
   for (const auto& [kind, c] : per_class)
     std::printf("%s: %d of %d grasped (%.0f %%)\n", kind.c_str(), c.first, c.second,
                 100.0 * c.first / c.second);
-  // Measured (2026-12-17, 45 placements): see the README. One placement per class of margin for
-  // another machine's rounding.
+  // Measured (2026-12-17, 45 placements, model-based grasps): bottles 15/15, boxes 15/15, balls
+  // 15/15 (before them, on issue 8's 24 placements: bottles 10/10, boxes 6/10, balls 2/4). One
+  // placement per class of margin for another machine's rounding.
   for (const auto& [kind, c] : per_class)
     EXPECT_GE(c.first, c.second - kAllowedFailures.at(kind))
         << kind << ": " << c.first << " of " << c.second;
