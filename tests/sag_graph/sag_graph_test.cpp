@@ -1,6 +1,7 @@
 // The full search-approach-grasp mission in the simulator, supervisor included, in one process.
-// Success as `sag run` judges it, from SIM_TRUTH alone: the target lifted at least the
-// scenario's lift height and held for its hold time.
+// Judged by `sag run`'s own RunMonitor (tools/run): the target lifted at least the scenario's
+// lift height and held for its hold time (SIM_TRUTH), the tree's phases and reasons (BT_STATUS),
+// grasp attempts and closes on a displaced target (SAG_COMMAND).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "quadsag/detections_t.hpp"
 #include "quadsag/robot_state_t.hpp"
 #include "quadsag/sag_command_t.hpp"
+#include "run_monitor.hpp"
 
 namespace quadsag {
 namespace {
@@ -34,17 +36,6 @@ struct MissionResult {
   int displaced_closes = 0;
 };
 
-// Position of the scenario's target in SIM_TRUTH (false when absent).
-bool TargetPosition(const sim_truth_t& t, Eigen::Vector3d* p) {
-  for (const object_truth_t& o : t.objects) {
-    if (o.name == t.target_name) {
-      *p = Eigen::Vector3d(o.p_W[0], o.p_W[1], o.p_W[2]);
-      return true;
-    }
-  }
-  return false;
-}
-
 // timeout_s <= 0: the scenario's duration.
 MissionResult RunMission(const std::string& scenario_file, double timeout_s,
                          std::optional<uint64_t> seed = std::nullopt) {
@@ -59,8 +50,15 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
   auto graph = testing::GraphHarness::Create(scenario, options, &error);
   EXPECT_NE(graph, nullptr) << error;
   if (!graph) return r;
+  if (timeout_s <= 0) timeout_s = scenario.duration > 0 ? scenario.duration : 120.0;
+  run::MonitorConfig monitor_config;
+  monitor_config.lift_height = scenario.success.lift_height;
+  monitor_config.hold_time = scenario.success.hold_time;
+  monitor_config.duration = timeout_s;
+  run::RunMonitor monitor(monitor_config);  // the judge of `sag run` and `sag batch`
   bus::Subscriber<bt_status_t> bt(
       graph->bus(), bus::channels::kBtStatus, 16, [&](const bt_status_t& s) {
+        monitor.OnBtStatus(s);
         if (trace) {
           for (const bt_transition_t& tr : s.transitions) {
             if (tr.current == 3 || tr.current == 2) {  // FAILURE, SUCCESS
@@ -75,18 +73,13 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
           r.last_phase = s.phase;
         }
       });
-  if (timeout_s <= 0) timeout_s = scenario.duration > 0 ? scenario.duration : 120.0;
   bus::Subscriber<arm_status_t> arm_status(graph->bus(), bus::channels::kArmStatus, 4);
-  bool reaching = false, closing = false;
-  Eigen::Vector3d p_reach_start = Eigen::Vector3d::Zero();
+  bus::Subscriber<sim_truth_t> truth(graph->bus(), bus::channels::kSimTruth, 4,
+                                     [&](const sim_truth_t& t) { monitor.OnSimTruth(t); });
   Eigen::Vector3d last_tcp = Eigen::Vector3d::Zero();
   bus::Subscriber<sag_command_t> sag_command(
       graph->bus(), bus::channels::kSagCommand, 4, [&](const sag_command_t& c) {
-        const bool reach = (c.arm_units & sag_command_t::ARM_GRASP_POSE) != 0 &&
-                           c.gripper_mode == arm_command_t::GRIPPER_OPEN;
-        const bool close = (c.arm_units & sag_command_t::ARM_GRASP_POSE) != 0 &&
-                           c.gripper_mode == arm_command_t::GRIPPER_CLOSE;
-        Eigen::Vector3d p;
+        monitor.OnSagCommand(c);
         if (trace && c.has_grasp &&
             (c.grasp.p_W_tcp[0] != last_tcp.x() || c.grasp.p_W_tcp[1] != last_tcp.y())) {
           last_tcp = Eigen::Vector3d(c.grasp.p_W_tcp[0], c.grasp.p_W_tcp[1], c.grasp.p_W_tcp[2]);
@@ -99,17 +92,6 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
               c.utime * 1e-6, last_tcp.x(), last_tcp.y(), last_tcp.z(), R(0, 0), R(1, 0), R(2, 0),
               R(0, 1), R(1, 1), R(2, 1), c.grasp.width, c.grasp.score);
         }
-        if (reach && !reaching && TargetPosition(graph->Truth(), &p)) p_reach_start = p;
-        if (close && !closing && reaching && TargetPosition(graph->Truth(), &p)) {
-          ++r.closes;
-          const bool moved = (p - p_reach_start).norm() > 0.01;
-          r.displaced_closes += moved ? 1 : 0;
-          if (trace)
-            std::printf("  %7.2f s  close: target moved %.3f m since the reach began\n",
-                        c.utime * 1e-6, (p - p_reach_start).norm());
-        }
-        reaching = reach;
-        closing = close;
       });
   bus::Subscriber<robot_state_t> state(graph->bus(), bus::channels::kRobotState, 4);
   int64_t last_detection_print = -1000000;
@@ -123,7 +105,6 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
                       x.box[0], x.box[1], x.box[2], x.box[3]);
         std::printf("\n");
       });
-  double held_since = -1;
   graph->RunUntil(
       [&] {
         const sim_truth_t t = graph->Truth();
@@ -146,25 +127,24 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
               q.arm_tau[0], q.arm_tau[1], q.arm_tau[2], q.arm_tau[3], q.arm_tau[4], q.arm_tau[5],
               q.arm_tau[6]);
         }
-        r.max_lift = std::max(r.max_lift, t.target_lift);
         r.fell = r.fell || t.robot_fallen;
-        const bool holding = t.object_lifted && t.object_held;
-        if (!holding) held_since = -1;
-        if (holding && held_since < 0) held_since = graph->time();
-        if (holding && graph->time() - held_since >= scenario.success.hold_time) {
-          r.grasped = true;
-          r.t_grasped = held_since;
-        }
-        return r.grasped || r.fell || (graph->supervisor_finished() && !holding);
+        return monitor.finished();
       },
-      timeout_s, 50);
-  std::printf("%s: %s at %.1f s of sim time, highest lift %.3f m, last phase %s%s\n",
-              scenario_file.c_str(), r.grasped ? "grasped" : "NOT grasped", graph->time(),
-              r.max_lift, r.last_phase.c_str(), r.fell ? ", robot fell" : "");
+      timeout_s + 1.0, 50);
+  const run::Outcome& o = monitor.outcome();
+  r.grasped = o.result == run::Result::kGrasped;
+  r.t_grasped = o.t_grasped.value_or(-1.0);
+  r.max_lift = o.max_lift;
+  r.closes = o.closes;
+  r.displaced_closes = o.displaced_closes;
+  std::printf("%s: %s (%s) at %.1f s of sim time, highest lift %.3f m, last phase %s%s\n",
+              scenario_file.c_str(), r.grasped ? "grasped" : "NOT grasped", o.reason.c_str(),
+              graph->time(), r.max_lift, r.last_phase.c_str(), r.fell ? ", robot fell" : "");
   // One parseable line per mission for quick in-process batches.
-  std::printf("RESULT %s grasped=%d t_grasped=%.2f sim_s=%.2f phase=%s closes=%d displaced=%d\n",
-              scenario_file.c_str(), r.grasped ? 1 : 0, r.t_grasped, graph->time(),
-              r.last_phase.c_str(), r.closes, r.displaced_closes);
+  std::printf(
+      "RESULT %s grasped=%d t_grasped=%.2f sim_s=%.2f phase=%s closes=%d displaced=%d result=%s\n",
+      scenario_file.c_str(), r.grasped ? 1 : 0, r.t_grasped, graph->time(), r.last_phase.c_str(),
+      r.closes, r.displaced_closes, run::ResultName(o.result));
   return r;
 }
 
