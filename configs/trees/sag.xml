@@ -5,8 +5,8 @@
   target_class, grasp_class, detect_max_age_msec, lost_timeout_msec, grasp_timeout_msec,
   max_grasps, max_grasp_attempts, max_search_rotations, max_reacquisitions, ee_object_distance,
   yaw_tolerance, target_tolerance (YAML key target_moved_tolerance), reobserve_timeout_msec
-  (reobserve_timeout_s), hold_verify_msec (hold_verify_s). The subtrees share the main
-  blackboard (_autoremap).
+  (reobserve_timeout_s), hold_verify_msec (hold_verify_s), close_view_shift
+  (close_view_max_shift). The subtrees share the main blackboard (_autoremap).
 -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
   <BehaviorTree ID="SAG">
@@ -91,7 +91,8 @@
        Reacquire loop searches and approaches it again.
        SagOptions YAML keys (the supervisor's config file): grasp_reply_timeout_s,
        max_grasps, max_grasp_attempts, target_moved_tolerance (m), reobserve_timeout_s,
-       hold_verify_s, lift_height, gripper_force, empty_gripper_opening. -->
+       hold_verify_s, close_view_max_shift (m), lift_height, gripper_force,
+       empty_gripper_opening. -->
   <BehaviorTree ID="Grasp">
     <Sequence name="Grasp">
       <SetBlackboard name="ClearMoved" value="false" output_key="{target_moved}"/>
@@ -156,11 +157,18 @@
                       </Sequence>
                     </HoldPlacement>
                     <SelectBestGrasp name="BestCloseView" index="{grasp_index}"/>
+                    <!-- A candidate close to the far one is reached from where the base is. -->
                     <Timeout name="ReplaceTimeout" msec="20000">
-                      <Sequence name="PlaceForCloseView">
-                        <MoveForwardGrasp name="MoveForwardCloseView"/>
-                        <AdjustPitch name="AdjustPitchCloseView"/>
-                      </Sequence>
+                      <Fallback name="PlaceForCloseView">
+                        <Sequence name="StayPlaced">
+                          <GraspNearPrevious distance="{close_view_shift}"/>
+                          <AdjustPitch name="AdjustPitchCloseView"/>
+                        </Sequence>
+                        <Sequence name="PlaceAgain">
+                          <MoveForwardGrasp name="MoveForwardCloseView"/>
+                          <AdjustPitch name="AdjustPitchAgain"/>
+                        </Sequence>
+                      </Fallback>
                     </Timeout>
                   </Sequence>
                 </ForceSuccess>
@@ -222,6 +230,9 @@
       <input_port name="tolerance" type="double" default="0.07">m, how far the target may move</input_port>
       <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
       <output_port name="moved" type="bool">set true when it fails</output_port>
+    </Condition>
+    <Condition ID="GraspNearPrevious">
+      <input_port name="distance" type="double" default="0.04">m, horizontal pre-grasp shift</input_port>
     </Condition>
     <Decorator ID="HoldPlacement"/>
     <Action ID="SetDetectorTarget">

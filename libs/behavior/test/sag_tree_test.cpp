@@ -255,8 +255,7 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
       "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11",
       // Pitched, then held so while the close view is requested ...
       "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#11",
-      // ... whose best candidate replaces the far ones: placed for it again.
-      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#21",
+      // ... whose best candidate replaces the far ones (at the same place: no walk again).
       "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21",
       "arm=GRASP_POSE base=ADJUST_PITCH open grasp#21",
       "arm=GRASP_POSE base=ADJUST_PITCH close grasp#21",
@@ -442,6 +441,29 @@ TEST_F(SagTreeTest, CloseViewRequestReplacesFarCandidates) {
   EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
   EXPECT_FALSE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH open grasp#11"));
   EXPECT_EQ(step_allocations, 0);
+}
+
+// A close-view candidate more than close_view_max_shift from the far one is walked to again
+// (MoveForwardGrasp, AdjustPitch); a nearer one is reached from where the base is.
+TEST_F(SagTreeTest, CloseViewCandidateAwayFromThePlacementIsWalkedTo) {
+  for (const double shift : {0.10, 0.03}) {
+    SCOPED_TRACE(shift);
+    grasp_at[0] = 1.20;
+    grasp_requests = 0;
+    have_reply = false;
+    log.clear();
+    arm = FakeArmController{};
+    Create();
+    arm.object_visible = true;
+    ASSERT_TRUE(StepUntil([&](const SagOutputs&) { return grasp_requests == 1; }));
+    grasp_at[0] += shift;  // the close view's candidates
+    ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
+    EXPECT_EQ(grasp_requests, 2);
+    EXPECT_EQ(LogHas("arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open "
+                     "grasp#21"),
+              shift > 0.04);
+    EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#21"));
+  }
 }
 
 // The object seen away from the grasp while the base is placed for it: the grasp phase ends

@@ -274,6 +274,32 @@ class HoldPlacement : public DecoratorNode {
   UnitSpec spec_;
 };
 
+// SUCCESS when the selected grasp's pre-grasp is within `distance` (horizontally) of the one
+// selected before the latest reply replaced the candidates: the base placed for that one can
+// stay where it is.
+class GraspNearPrevious : public ConditionNode {
+ public:
+  GraspNearPrevious(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<double>("distance", 0.04, "m, horizontal pre-grasp shift")};
+  }
+
+ protected:
+  NodeStatus Check() override {
+    double distance = 0;
+    if (!GetInput("distance", &distance) || !HasGrasp(*ctx_) || !ctx_->has_replaced_pregrasp) {
+      return NodeStatus::kFailure;
+    }
+    const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
+    const double d = std::hypot(g.p_W_pregrasp[0] - ctx_->replaced_pregrasp[0],
+                                g.p_W_pregrasp[1] - ctx_->replaced_pregrasp[1]);
+    return d <= distance ? NodeStatus::kSuccess : NodeStatus::kFailure;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
 class ObjectInGripper : public ConditionNode {
  public:
   ObjectInGripper(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
@@ -377,6 +403,13 @@ class RequestGrasps : public StatefulActionNode {
     if (!ctx_->reply_received) return NodeStatus::kRunning;
     ctx_->pending_request_id = 0;
     if (!ctx_->reply_success) return NodeStatus::kFailure;
+    ctx_->has_replaced_pregrasp = HasGrasp(*ctx_);
+    if (ctx_->has_replaced_pregrasp) {
+      const grasp_t& old = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
+      for (int i = 0; i < 3; ++i) {
+        ctx_->replaced_pregrasp[static_cast<std::size_t>(i)] = old.p_W_pregrasp[i];
+      }
+    }
     const int n = ctx_->num_reply_grasps;
     for (int i = 0; i < n; ++i) {
       ctx_->grasps[static_cast<std::size_t>(i)] = ctx_->reply_grasps[static_cast<std::size_t>(i)];
@@ -582,6 +615,7 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   }
   factory->Register<TargetNearGrasp>("TargetNearGrasp", ctx);
   factory->Register<WaitForSighting>("WaitForSighting", ctx);
+  factory->Register<GraspNearPrevious>("GraspNearPrevious", ctx);
   factory->Register<SelectBestGrasp>("SelectBestGrasp", ctx);
   factory->Register<TargetVisible>("TargetVisible", ctx);
   factory->Register<ObjectInGripper>("ObjectInGripper", ctx);

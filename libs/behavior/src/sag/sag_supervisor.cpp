@@ -59,6 +59,9 @@ bool SagOptions::IsValid(std::string* error) const {
   if (!(hold_verify_s >= 0.0) || !std::isfinite(hold_verify_s)) {
     return fail("hold_verify_s must not be negative");
   }
+  if (!(close_view_max_shift >= 0.0) || !std::isfinite(close_view_max_shift)) {
+    return fail("close_view_max_shift must not be negative");
+  }
   // A camera frame must be able to arrive within the wait.
   if (reobserve_timeout_s < detection_max_age_s) {
     return fail("reobserve_timeout_s must not be shorter than detection_max_age_s");
@@ -133,6 +136,7 @@ bool SagSupervisor::Init(const SagOptions& options, std::string_view xml, const 
   set_double("target_tolerance", options.target_moved_tolerance);
   set_int("reobserve_timeout_msec", ms(options.reobserve_timeout_s));
   set_int("hold_verify_msec", ms(options.hold_verify_s));
+  set_double("close_view_shift", options.close_view_max_shift);
   if (!ok) {
     if (error)
       *error = source + ": blackboard entry '" + bad + "' has the wrong type for its option";

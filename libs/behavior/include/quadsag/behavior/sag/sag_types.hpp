@@ -49,6 +49,10 @@ struct SagOptions {
   double reobserve_timeout_s = 2.0;
   // s: the lifted pose is held this long, then the object must still be in the gripper.
   double hold_verify_s = 1.5;
+  // m: a close-view candidate whose pre-grasp is within this of the one the base was placed for
+  // is reached from where the base is; standing up and walking again to re-place it moves the
+  // hand over the object (it knocked a lying bottle away).
+  double close_view_max_shift = 0.04;
 
   template <class A>
   void Serialize(A* a) {
@@ -69,6 +73,7 @@ struct SagOptions {
     a->VisitOptional("target_moved_tolerance", &target_moved_tolerance, config::Bounds{0.01, 1.0});
     a->VisitOptional("reobserve_timeout_s", &reobserve_timeout_s, config::Bounds{0.1, 30.0});
     a->VisitOptional("hold_verify_s", &hold_verify_s, config::Bounds{0.0, 10.0});
+    a->VisitOptional("close_view_max_shift", &close_view_max_shift, config::Bounds{0.0, 0.5});
   }
   bool IsValid(std::string* error) const;
 };
@@ -126,6 +131,10 @@ struct SagContext {
   // selected (x, y; zero without a fresh sighting then): a grasp along a lying bottle is some
   // centimetres from the centroid without the bottle having moved.
   std::array<double, 2> grasp_target_offset{};
+  // The pre-grasp selected when the latest reply replaced the candidates (the base was placed
+  // for it); none if no candidate was selected then.
+  bool has_replaced_pregrasp = false;
+  std::array<double, 3> replaced_pregrasp{};
   // Outputs under construction.
   SagOutputs* out = nullptr;
   Phase phase = Phase::kSearch;
