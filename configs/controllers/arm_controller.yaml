@@ -11,6 +11,9 @@ dt: 0.001                   # s, controller period
 # Search posture: the vendor home [0, 0.26, 3.14, -2.27, 0, 0.96, 1.57] with joint 6 at 0.26 so
 # the camera looks about 40 deg down-forward (ground seen from about 1.3 m ahead).
 home_q: [0, 0.26, 3.14, -2.27, 0, 0.26, 1.57]
+# Near search posture (ARM_LOOK_NEAR): home_q with joint 6 at -0.45, the camera almost straight
+# down: the ground 0.7-1.3 m ahead of the base centre, below home_q's view.
+near_q: [0, 0.26, 3.14, -2.27, 0, -0.45, 1.57]
 joint_kp: [200, 200, 120, 120, 25, 25, 12]
 joint_kd: [20, 20, 10, 10, 2, 2, 1]
 joint_tolerance: 0.03

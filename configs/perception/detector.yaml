@@ -45,7 +45,9 @@ color:
 tracker:
   gate_px: 60           # nearest-centre association radius per frame
   lost_after_frames: 15 # about 0.5 s at 30 Hz
-  nearer_area_ratio: 3.0  # a box of the class this much larger is a nearer object: track it
+  gate_m: 0.15          # m: or this close to the track's last world position (fast camera turns)
+  nearer_area_ratio: 3.0  # without depth: a box of the class this much larger is a nearer object
+  nearer_margin: 0.15   # m, with depth: one of the class nearer to the base by this takes the track
 
 depth:
   core_fraction: 0.5    # median over the inner 50 % of the box

@@ -38,7 +38,10 @@
        only from about 1.55 m); wrist circle to one limit, look back left and right; the same on
        the other side; then yaw the base by pi and repeat. Ends as soon as the target is detected,
        but only from the home posture on: what the camera sees on the way there (the horizon,
-       from the start posture) would pick a far object over a near one. -->
+       from the start posture) would pick a far object over a near one. A target found closer
+       than 0.35 m to the end-effector (under or behind the camera, e.g. left close in front by a
+       failed grasp) is first stepped back from, the camera on it, so that the approach can
+       align with it instead of losing it again. -->
   <BehaviorTree ID="Search">
     <Sequence name="Search">
       <SetDetectorTarget name="DetectTarget" class="{target_class}"/>
@@ -63,6 +66,7 @@
           <AlwaysFailure name="NotFound"/>
         </Sequence>
       </ReactiveFallback>
+      <StepBack name="StepBackIfClose" distance="0.35" within_msec="{lost_timeout_msec}"/>
     </Sequence>
   </BehaviorTree>
 
@@ -199,6 +203,10 @@
   <TreeNodesModel>
     <Action ID="HomePosture"/>
     <Action ID="LookNear"/>
+    <Action ID="StepBack">
+      <input_port name="distance" type="double" default="0.35">m, end-effector to object in base xy</input_port>
+      <input_port name="within_msec" type="int" default="300">max age of the latest sighting</input_port>
+    </Action>
     <Action ID="WristCircle">
       <input_port name="side" type="Side" default="left">left or right</input_port>
     </Action>

@@ -63,7 +63,8 @@ struct FakeArmController {
   arm_status_t st{};
   std::map<int, int> active;  // bit (base bits << 16, side units keyed by side too) -> steps
   bool object_visible = false;
-  std::vector<bool> holds;  // per close: does the gripper close on the object?
+  double object_distance = 1.5;  // ARM_STATUS.ee_object_distance while visible (m)
+  std::vector<bool> holds;       // per close: does the gripper close on the object?
   int closes = 0;
   int close_steps = 0;
 
@@ -102,6 +103,7 @@ struct FakeArmController {
     st.at_left_limit = circle_done && c.side > 0;
     st.at_right_limit = circle_done && c.side < 0;
     st.target_visible = object_visible;
+    st.ee_object_distance = object_distance;
     st.yaw_error = Reached(Cmd::BASE_ROTATE_YAW_AS_EE << 16) ? 0.01 : 0.4;
     if (c.gripper_mode == arm_command_t::GRIPPER_CLOSE) {
       if (close_steps++ == kStepsToReach) {
@@ -246,6 +248,9 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=left",
       "arm=EE_LOOK_BACK base=MAINTAIN_POSE side=right",
       "arm=HOME_POSTURE base=ROTATE_YAW_PI trot",
+      // Found: the step-back check waits a tick for an arm status with the sighting (no 3D
+      // sighting here to decide at once); the object is far, so no step back.
+      "arm=- base=MAINTAIN_POSE",
       // Approach.
       "arm=WRIST_POSITION|VISUAL_SERVOING base=ROTATE_YAW_AS_EE trot",
       "arm=WRIST_POSITION|VISUAL_SERVOING base=MOVE_FORWARD_DISTANCE|ROTATE_YAW_AS_EE trot",
@@ -290,6 +295,49 @@ TEST_F(SagTreeTest, WalkUsesConfiguredDistanceAndTrot) {
   EXPECT_DOUBLE_EQ(o.command.ee_object_distance, 0.75);
   EXPECT_EQ(o.command.gait, int8_t{base_command_t::GAIT_TROT});  // LCM constants: no definition
   EXPECT_EQ(o.phase, Phase::kApproach);
+}
+
+// A target found 0.15 m from the end-effector (under the camera): before the approach, the base
+// steps back (trotting, no turn) with the wrist at the near posture and the camera on the
+// object, to 0.35 m; an object found farther needs no step.
+TEST_F(SagTreeTest, AnObjectFoundTooCloseIsSteppedBackFromBeforeTheApproach) {
+  Create();
+  arm.object_visible = true;
+  arm.object_distance = 0.15;
+  const std::string step = "arm=VISUAL_SERVOING|LOOK_NEAR base=MOVE_FORWARD_DISTANCE trot";
+  ASSERT_TRUE(StepUntil([](const SagOutputs& o) {
+    return (o.command.base_units & Cmd::BASE_MOVE_FORWARD_DISTANCE) != 0;
+  }));
+  EXPECT_EQ(log.back(), step);
+  const SagOutputs& o = StepOnce();
+  EXPECT_DOUBLE_EQ(o.command.ee_object_distance, 0.35);
+  EXPECT_EQ(o.phase, Phase::kSearch);
+  // Still stepping back while closer than 0.35 m (less the unit's 2 cm tolerance).
+  arm.object_distance = 0.32;
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(Describe(StepOnce().command), step) << i;
+  arm.object_distance = 0.34;
+  ASSERT_TRUE(StepUntil([](const SagOutputs& r) { return r.phase == Phase::kApproach; }, 5));
+  EXPECT_EQ(std::count(log.begin(), log.end(), step), 1);
+
+  // Found 1.5 m away: straight from the search to the approach.
+  log.clear();
+  Create();
+  arm.object_distance = 1.5;
+  ASSERT_TRUE(StepUntil([](const SagOutputs& r) { return r.phase == Phase::kApproach; }));
+  EXPECT_FALSE(LogHas(step));
+
+  // A 3D sighting decides before the arm controller's distance does: 0.2 m from the
+  // end-effector in the world's xy plane, although the arm status still says 1.5 m.
+  log.clear();
+  Create();
+  detections.target_3d_valid = true;
+  detections.p_W_target[0] = 0.95, detections.p_W_target[1] = 0.1, detections.p_W_target[2] = 0.05;
+  arm.st.p_W_ee[0] = 0.75, arm.st.p_W_ee[1] = 0.1, arm.st.p_W_ee[2] = 0.9;
+  ASSERT_TRUE(StepUntil([](const SagOutputs& r) {
+    return (r.command.base_units & Cmd::BASE_MOVE_FORWARD_DISTANCE) != 0;
+  }));
+  EXPECT_EQ(log.back(), step);
+  EXPECT_EQ(StepOnce().phase, Phase::kSearch);
 }
 
 TEST_F(SagTreeTest, LostObjectDuringApproachRestartsSearchOnLastSeenSide) {

@@ -466,6 +466,66 @@ class SelectBestGrasp : public ActionNode {
   SagContext* ctx_;
 };
 
+// Search, once the target is seen: an object closer to the end-effector than `distance` (in the
+// base xy plane) is under or behind the camera, where aligning with it swings the base (the
+// end-effector's bearing to it flips) and loses it; the base steps back (BASE_MOVE_FORWARD_DISTANCE
+// to `distance`, trotting, no turn), the wrist held at the near posture and the camera servoing
+// on the object, until it is that far. SUCCESS at once when it already is; FAILURE when the
+// target has not been seen for within_msec (the search starts over, from farther back).
+class StepBack : public StatefulActionNode {
+ public:
+  StepBack(const NodeConfig& c, SagContext* ctx) : StatefulActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<double>("distance", 0.35, "m, end-effector to object in base xy"),
+            InputPort<int>("within_msec", 300, "max age of the latest sighting")};
+  }
+
+ protected:
+  NodeStatus OnStart() override {
+    if (!GetInput("distance", &distance_) || !GetInput("within_msec", &within_msec_) ||
+        distance_ <= 0)
+      return NodeStatus::kFailure;
+    start_sequence_ = ctx_->out->command.sequence;
+    stepping_ = false;
+    return Check(/*any_status=*/true);
+  }
+  NodeStatus OnRunning() override { return Check(false); }
+  void OnHalted() override {}
+
+ private:
+  NodeStatus Check(bool any_status) {
+    if (ctx_->last_seen_us < 0 || ctx_->now_us - ctx_->last_seen_us > int64_t{within_msec_} * 1000)
+      return NodeStatus::kFailure;
+    if (!ctx_->has_arm_status) return NodeStatus::kRunning;
+    const arm_status_t& st = ctx_->arm_status;
+    // The distance from this tick's 3D sighting and the end-effector, else the arm controller's
+    // (which may lag the sighting by a tick); unknown without either.
+    double d = -1;
+    if (ctx_->has_target_3d && ctx_->target_3d_us == ctx_->last_seen_us) {
+      d = std::hypot(ctx_->p_W_target[0] - st.p_W_ee[0], ctx_->p_W_target[1] - st.p_W_ee[1]);
+    } else if (st.target_visible && (any_status || st.sag_sequence >= start_sequence_)) {
+      d = st.ee_object_distance;
+    }
+    if (d >= distance_ - kTolerance) return NodeStatus::kSuccess;
+    if (d >= 0) stepping_ = true;
+    if (stepping_) {
+      sag_command_t& cmd = ctx_->out->command;
+      cmd.arm_units |= Bit(Cmd::ARM_LOOK_NEAR) | Bit(Cmd::ARM_VISUAL_SERVOING);
+      cmd.base_units |= Bit(Cmd::BASE_MOVE_FORWARD_DISTANCE);
+      cmd.gait = base_command_t::GAIT_TROT;
+      cmd.ee_object_distance = distance_;
+    }
+    return NodeStatus::kRunning;
+  }
+
+  static constexpr double kTolerance = 0.02;  // m, the unit's own distance tolerance
+  SagContext* ctx_;
+  double distance_ = 0.35;
+  int within_msec_ = 300;
+  int64_t start_sequence_ = 0;
+  bool stepping_ = false;
+};
+
 // The search starts on the side where the target was last seen (left if never).
 class SearchSides : public ActionNode {
  public:
@@ -624,6 +684,7 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   factory->Register<RequestGrasps>("RequestGrasps", ctx);
   factory->Register<NextGraspCandidate>("NextGraspCandidate", ctx);
   factory->Register<SearchSides>("SearchSides", ctx);
+  factory->Register<StepBack>("StepBack", ctx);
   factory->Register<PhaseNode>("Phase", ctx);
 }
 
