@@ -88,11 +88,13 @@
          reach timeout or a drop never leads to an old view's next candidate at an empty spot;
        - places the base for the best candidate, then looks again from the close view (the wrist
          camera above the object) and takes that view's best candidate (the far one stays when
-         the close view gives none), placing the base again for it (quick when in place);
+         the close view gives none), walking to it again only when its pre-grasp is more
+         than close_view_shift from the one the base was placed for;
        - reaches, closes, lifts and holds the object up for hold_verify_msec before it counts.
-       While the base is placed, a fresh 3D sighting farther than target_tolerance from the
-       grasp means the object moved: the grasp phase fails with target_moved set, and the
-       Reacquire loop searches and approaches it again.
+       From the wrist above the object until the fingers close, a fresh 3D sighting farther than
+       target_tolerance from where it was (relative to the grasp) means the object moved: the
+       grasp phase fails with target_moved set, and the Reacquire loop searches and approaches
+       it again.
        SagOptions YAML keys (the supervisor's config file): grasp_reply_timeout_s,
        max_grasps, max_grasp_attempts, target_moved_tolerance (m), reobserve_timeout_s,
        hold_verify_s, close_view_max_shift (m), lift_height, gripper_force,
@@ -134,14 +136,19 @@
             <SetBlackboard name="MarkRetry" value="true" output_key="{grasp_retry}"/>
             <SelectBestGrasp index="{grasp_index}"/>
             <!-- The grasp is in the world frame: placing the base and the wrist needs no
-                 sighting (the camera may lose a small object while the wrist moves down), but a
-                 sighting away from the grasp ends the phase. -->
-            <ReactiveSequence name="PlaceUnlessMoved">
+                 sighting (the camera may lose a small object while the wrist moves down). Once
+                 the wrist camera is above the object (its centroid differs from the far view's
+                 by up to 10 cm for a lying bottle), a sighting away from the grasp until the
+                 fingers close ends the phase. -->
+            <Timeout name="WristTimeout" msec="20000">
+              <WristAdjustHeight/>
+            </Timeout>
+            <NoteTargetAtGrasp name="TargetFromAbove"/>
+            <ReactiveSequence name="UnlessMoved">
               <TargetNearGrasp tolerance="{target_tolerance}" within_msec="{detect_max_age_msec}" moved="{target_moved}"/>
-              <Sequence name="PlaceAndLook">
+              <Sequence name="PlaceLookReach">
                 <Timeout name="PlaceTimeout" msec="20000">
                   <Sequence name="PlaceBase">
-                    <WristAdjustHeight/>
                     <MoveForwardGrasp/>
                     <AdjustPitch/>
                   </Sequence>
@@ -176,12 +183,12 @@
                     </Timeout>
                   </Sequence>
                 </ForceSuccess>
+                <!-- A candidate the arm cannot reach in time is given up (and the view renewed). -->
+                <Timeout name="ReachTimeout" msec="12000">
+                  <ReachGrasp/>
+                </Timeout>
               </Sequence>
             </ReactiveSequence>
-            <!-- A candidate the arm cannot reach in time is given up (and the view renewed). -->
-            <Timeout name="ReachTimeout" msec="12000">
-              <ReachGrasp/>
-            </Timeout>
             <Timeout name="CloseTimeout" msec="3000">
               <CloseGripper/>
             </Timeout>
@@ -242,6 +249,7 @@
     <Condition ID="GraspNearPrevious">
       <input_port name="distance" type="double" default="0.04">m, horizontal pre-grasp shift</input_port>
     </Condition>
+    <Action ID="NoteTargetAtGrasp"/>
     <Decorator ID="HoldPlacement"/>
     <Action ID="SetDetectorTarget">
       <input_port name="class" type="string">object class</input_port>

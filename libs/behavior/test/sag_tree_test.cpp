@@ -551,6 +551,30 @@ TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
   EXPECT_EQ(step_allocations, 0);
 }
 
+// The reference of the moved check is taken again once the wrist camera is above the object:
+// from there a lying bottle's centroid sat 10 cm from the far view's (sag_0049, not moving).
+// An object pushed away during the reach (0.2 m/s, a lying bottle hit by the hand) ends the
+// phase before the fingers close on the empty spot.
+TEST_F(SagTreeTest, MovedCheckStartsAboveTheObjectAndCoversTheReach) {
+  options.target_moved_tolerance = 0.07;
+  Create();
+  arm.object_visible = true;
+  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
+  arm.blocked = {Cmd::ARM_WRIST_ADJUST_HEIGHT};  // the wrist still moving above the grasp
+  ASSERT_TRUE(
+      StepUntilCommand("arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MAINTAIN_POSE open grasp#11"));
+  SeeAt(grasp_at[0] + 0.086, grasp_at[1] + 0.047, grasp_at[2]);  // the view from above: 9.8 cm
+  for (int i = 0; i < 25; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  arm.blocked = {Cmd::ARM_GRASP_POSE};  // a slow reach
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+  for (int i = 0; i < 25; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  // Pushed 8 cm (relative to the view from above) during the reach.
+  SeeAt(grasp_at[0] + 0.086 + 0.08, grasp_at[1] + 0.047, grasp_at[2]);
+  EXPECT_EQ(StepOnce().phase, Phase::kSearch);
+  EXPECT_EQ(arm.closes, 0);
+  EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), true);
+}
+
 // A slip during the held lift fails the attempt (not done): the robot looks again and
 // grasps anew. Without a slip the lift is held hold_verify_s before done.
 TEST_F(SagTreeTest, DropDuringHoldFailsTheAttempt) {

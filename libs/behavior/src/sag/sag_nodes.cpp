@@ -44,14 +44,21 @@ bool FreshTarget3d(const SagContext& ctx, int64_t within_us) {
   return ctx.has_target_3d && ctx.now_us - ctx.target_3d_us <= within_us;
 }
 
+// Notes where the target is seen relative to the selected grasp (TargetNearGrasp's reference);
+// false, and the reference unchanged, without a fresh 3D sighting.
+bool NoteTargetOffset(SagContext* ctx) {
+  const int64_t within_us = std::llround(ctx->options.detection_max_age_s * 1e6);
+  if (!HasGrasp(*ctx) || !FreshTarget3d(*ctx, within_us)) return false;
+  const grasp_t& g = ctx->grasps[static_cast<std::size_t>(ctx->grasp_index)];
+  ctx->grasp_target_offset = {ctx->p_W_target[0] - g.p_W_tcp[0], ctx->p_W_target[1] - g.p_W_tcp[1]};
+  return true;
+}
+
 // Selects candidate `index` and notes where the target was seen relative to it.
 void SelectGrasp(SagContext* ctx, int index) {
   ctx->grasp_index = index;
   ctx->grasp_target_offset = {0.0, 0.0};
-  const int64_t within_us = std::llround(ctx->options.detection_max_age_s * 1e6);
-  if (!FreshTarget3d(*ctx, within_us)) return;
-  const grasp_t& g = ctx->grasps[static_cast<std::size_t>(index)];
-  ctx->grasp_target_offset = {ctx->p_W_target[0] - g.p_W_tcp[0], ctx->p_W_target[1] - g.p_W_tcp[1]};
+  NoteTargetOffset(ctx);
 }
 
 // ORs a unit's contribution into this tick's SAG_COMMAND.
@@ -214,6 +221,24 @@ class TargetNearGrasp : public ConditionNode {
     if (d <= tolerance) return NodeStatus::kSuccess;
     SetOutput("moved", true);
     return NodeStatus::kFailure;
+  }
+
+ private:
+  SagContext* ctx_;
+};
+
+// Takes TargetNearGrasp's reference anew from the latest fresh sighting: once the wrist camera
+// is above the object, whose centroid (a lying bottle's by 10 cm) differs from the far view's.
+// SUCCESS also without a sighting (the reference stays).
+class NoteTargetAtGrasp : public ActionNode {
+ public:
+  NoteTargetAtGrasp(const NodeConfig& c, SagContext* ctx) : ActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() { return {}; }
+
+ protected:
+  NodeStatus Tick() override {
+    NoteTargetOffset(ctx_);
+    return NodeStatus::kSuccess;
   }
 
  private:
@@ -676,6 +701,7 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   factory->Register<TargetNearGrasp>("TargetNearGrasp", ctx);
   factory->Register<WaitForSighting>("WaitForSighting", ctx);
   factory->Register<GraspNearPrevious>("GraspNearPrevious", ctx);
+  factory->Register<NoteTargetAtGrasp>("NoteTargetAtGrasp", ctx);
   factory->Register<SelectBestGrasp>("SelectBestGrasp", ctx);
   factory->Register<TargetVisible>("TargetVisible", ctx);
   factory->Register<ObjectInGripper>("ObjectInGripper", ctx);
