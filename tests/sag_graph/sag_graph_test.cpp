@@ -17,6 +17,7 @@
 #include "quadsag/bus/channels.hpp"
 #include "quadsag/bus/subscriber.hpp"
 #include "quadsag/detections_t.hpp"
+#include "quadsag/grasp_candidates_t.hpp"
 #include "quadsag/robot_state_t.hpp"
 #include "quadsag/sag_command_t.hpp"
 #include "run_monitor.hpp"
@@ -94,6 +95,13 @@ MissionResult RunMission(const std::string& scenario_file, double timeout_s,
         }
       });
   bus::Subscriber<robot_state_t> state(graph->bus(), bus::channels::kRobotState, 4);
+  bus::Subscriber<grasp_candidates_t> replies(
+      graph->bus(), bus::channels::kGraspCandidates, 4, [&](const grasp_candidates_t& g) {
+        if (trace)
+          std::printf("  %7.2f s  grasp reply %lld: %s %d %s\n", g.utime * 1e-6,
+                      static_cast<long long>(g.request_id), g.success ? "ok" : "FAILED",
+                      g.num_grasps, g.failure_reason.c_str());
+      });
   int64_t last_detection_print = -1000000;
   bus::Subscriber<detections_t> detections(
       graph->bus(), bus::channels::kDetections, 4, [&](const detections_t& d) {
