@@ -167,20 +167,12 @@
                         </Timeout>
                       </Sequence>
                     </HoldPlacement>
-                    <SelectBestGrasp name="BestCloseView" index="{grasp_index}"/>
-                    <!-- A candidate close to the far one is reached from where the base is. -->
-                    <Timeout name="ReplaceTimeout" msec="20000">
-                      <Fallback name="PlaceForCloseView">
-                        <Sequence name="StayPlaced">
-                          <GraspNearPrevious distance="{close_view_shift}"/>
-                          <AdjustPitch name="AdjustPitchCloseView"/>
-                        </Sequence>
-                        <Sequence name="PlaceAgain">
-                          <MoveForwardGrasp name="MoveForwardCloseView"/>
-                          <AdjustPitch name="AdjustPitchAgain"/>
-                        </Sequence>
-                      </Fallback>
-                    </Timeout>
+                    <!-- The same grasp seen better, reached from where the base is; without
+                         one the far candidate stays (walking again with the hand above the
+                         object knocks it). -->
+                    <SelectBestGrasp name="BestCloseView" index="{grasp_index}"
+                                     near_previous="{close_view_shift}"/>
+                    <AdjustPitch name="AdjustPitchCloseView"/>
                   </Sequence>
                 </ForceSuccess>
                 <!-- A candidate the arm cannot reach in time is given up (and the view renewed). -->
@@ -240,14 +232,12 @@
     <Action ID="WaitForSighting"/>
     <Action ID="SelectBestGrasp">
       <output_port name="index" type="int">the best candidate of a reply not used yet</output_port>
+      <input_port name="near_previous" type="double" default="0">m; &gt; 0: only a candidate this close to the replaced one, else the replaced one</input_port>
     </Action>
     <Condition ID="TargetNearGrasp">
       <input_port name="tolerance" type="double" default="0.07">m, how far the target may move</input_port>
       <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
       <output_port name="moved" type="bool">set true when it fails</output_port>
-    </Condition>
-    <Condition ID="GraspNearPrevious">
-      <input_port name="distance" type="double" default="0.04">m, horizontal pre-grasp shift</input_port>
     </Condition>
     <Action ID="NoteTargetAtGrasp"/>
     <Decorator ID="HoldPlacement"/>

@@ -491,9 +491,10 @@ TEST_F(SagTreeTest, CloseViewRequestReplacesFarCandidates) {
   EXPECT_EQ(step_allocations, 0);
 }
 
-// A close-view candidate more than close_view_max_shift from the far one is walked to again
-// (MoveForwardGrasp, AdjustPitch); a nearer one is reached from where the base is.
-TEST_F(SagTreeTest, CloseViewCandidateAwayFromThePlacementIsWalkedTo) {
+// A close-view candidate within close_view_max_shift of the far one replaces it and is reached
+// from where the base is; when none is that near the far candidate stays: the base never walks
+// again with the hand above the object.
+TEST_F(SagTreeTest, CloseViewCandidateReplacesTheFarOneOnlyWhenNearIt) {
   for (const double shift : {0.10, 0.03}) {
     SCOPED_TRACE(shift);
     grasp_at[0] = 1.20;
@@ -507,10 +508,9 @@ TEST_F(SagTreeTest, CloseViewCandidateAwayFromThePlacementIsWalkedTo) {
     grasp_at[0] += shift;  // the close view's candidates
     ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
     EXPECT_EQ(grasp_requests, 2);
-    EXPECT_EQ(LogHas("arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open "
-                     "grasp#21"),
-              shift > 0.04);
-    EXPECT_TRUE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#21"));
+    EXPECT_FALSE(LogHas("base=MOVE_FORWARD_GRASP trot open grasp#21"));
+    EXPECT_EQ(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#21"), shift < 0.04);
+    EXPECT_EQ(LogHas("arm=GRASP_POSE base=ADJUST_PITCH close grasp#11"), shift > 0.04);
   }
 }
 

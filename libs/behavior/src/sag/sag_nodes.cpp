@@ -299,32 +299,6 @@ class HoldPlacement : public DecoratorNode {
   UnitSpec spec_;
 };
 
-// SUCCESS when the selected grasp's pre-grasp is within `distance` (horizontally) of the one
-// selected before the latest reply replaced the candidates: the base placed for that one can
-// stay where it is.
-class GraspNearPrevious : public ConditionNode {
- public:
-  GraspNearPrevious(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
-  static PortList ProvidedPorts() {
-    return {InputPort<double>("distance", 0.04, "m, horizontal pre-grasp shift")};
-  }
-
- protected:
-  NodeStatus Check() override {
-    double distance = 0;
-    if (!GetInput("distance", &distance) || !HasGrasp(*ctx_) || !ctx_->has_replaced_pregrasp) {
-      return NodeStatus::kFailure;
-    }
-    const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
-    const double d = std::hypot(g.p_W_pregrasp[0] - ctx_->replaced_pregrasp[0],
-                                g.p_W_pregrasp[1] - ctx_->replaced_pregrasp[1]);
-    return d <= distance ? NodeStatus::kSuccess : NodeStatus::kFailure;
-  }
-
- private:
-  SagContext* ctx_;
-};
-
 class ObjectInGripper : public ConditionNode {
  public:
   ObjectInGripper(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
@@ -434,6 +408,7 @@ class RequestGrasps : public StatefulActionNode {
       for (int i = 0; i < 3; ++i) {
         ctx_->replaced_pregrasp[static_cast<std::size_t>(i)] = old.p_W_pregrasp[i];
       }
+      ctx_->replaced_grasp = old;
     }
     const int n = ctx_->num_reply_grasps;
     for (int i = 0; i < n; ++i) {
@@ -471,18 +446,41 @@ class NextGraspCandidate : public ActionNode {
 
 // Selects the best candidate of a reply not used yet; FAILURE when the current candidates have
 // been tried already (or there are none): a retry must look again first, never take the next
-// candidate of an old view.
+// candidate of an old view. With near_previous > 0 (m) after a reply replaced a selected
+// candidate (the close view), it takes the best new candidate whose pre-grasp is within that
+// distance of the replaced one horizontally, i.e. the same grasp seen better, reached from where
+// the base already is; when there is none it keeps the replaced candidate: walking the base again
+// with the hand above the object knocks it (a tall bottle, sag_0014).
 class SelectBestGrasp : public ActionNode {
  public:
   SelectBestGrasp(const NodeConfig& c, SagContext* ctx) : ActionNode(c), ctx_(ctx) {}
   static PortList ProvidedPorts() {
-    return {OutputPort<int>("index", "index of the selected candidate")};
+    return {OutputPort<int>("index", "index of the selected candidate"),
+            InputPort<double>("near_previous", 0.0,
+                              "m; > 0: only a candidate this close to the replaced one")};
   }
 
  protected:
   NodeStatus Tick() override {
     if (ctx_->grasp_index != -1 || ctx_->num_grasps < 1) return NodeStatus::kFailure;
-    SelectGrasp(ctx_, 0);
+    double near = 0;
+    if (!GetInput("near_previous", &near)) return NodeStatus::kFailure;
+    int pick = 0;
+    if (near > 0 && ctx_->has_replaced_pregrasp) {
+      pick = -1;
+      for (int i = 0; i < ctx_->num_grasps && pick < 0; ++i) {
+        const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(i)];
+        if (std::hypot(g.p_W_pregrasp[0] - ctx_->replaced_pregrasp[0],
+                       g.p_W_pregrasp[1] - ctx_->replaced_pregrasp[1]) <= near)
+          pick = i;
+      }
+      if (pick < 0) {  // none near: the replaced candidate stays
+        ctx_->grasps[0] = ctx_->replaced_grasp;
+        ctx_->num_grasps = 1;
+        pick = 0;
+      }
+    }
+    SelectGrasp(ctx_, pick);
     SetOutput("index", ctx_->grasp_index);
     return NodeStatus::kSuccess;
   }
@@ -700,7 +698,6 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   }
   factory->Register<TargetNearGrasp>("TargetNearGrasp", ctx);
   factory->Register<WaitForSighting>("WaitForSighting", ctx);
-  factory->Register<GraspNearPrevious>("GraspNearPrevious", ctx);
   factory->Register<NoteTargetAtGrasp>("NoteTargetAtGrasp", ctx);
   factory->Register<SelectBestGrasp>("SelectBestGrasp", ctx);
   factory->Register<TargetVisible>("TargetVisible", ctx);

@@ -11,9 +11,9 @@
 //   Walk(ee_object_distance), WristAdjustHeight, MoveForwardGrasp, AdjustPitch, ReachGrasp,
 //   CloseGripper(gripper_force, empty_opening), Lift, HoldLifted(msec), WristAboveGrasp
 //   TargetVisible(within_msec), ObjectInGripper, CheckBool(value, expected),
-//   TargetNearGrasp(tolerance, within_msec, moved), GraspNearPrevious(distance)
+//   TargetNearGrasp(tolerance, within_msec, moved)
 //   SetDetectorTarget(class), RequestGrasps(class, max_grasps), NextGraspCandidate,
-//   SelectBestGrasp, NoteTargetAtGrasp, WaitForSighting, SearchSides(first, second),
+//   SelectBestGrasp(near_previous), NoteTargetAtGrasp, WaitForSighting, SearchSides(first, second),
 //   Phase(phase) [decorator], HoldPlacement [decorator: keeps the grasp placement while its
 //   child runs]
 #include "quadsag/behavior/factory.hpp"

@@ -135,6 +135,7 @@ struct SagContext {
   // for it); none if no candidate was selected then.
   bool has_replaced_pregrasp = false;
   std::array<double, 3> replaced_pregrasp{};
+  grasp_t replaced_grasp{};  // that candidate, kept when no new one is near it
   // Outputs under construction.
   SagOutputs* out = nullptr;
   Phase phase = Phase::kSearch;
