@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "hold_legs.hpp"
 #include "quadsag/arm_control/arm_controller.hpp"
 #include "quadsag/locomotion/trunk_controller.hpp"
 #include "quadsag/sim/world.hpp"
@@ -208,25 +209,7 @@ class SimHarness {
   double time() const { return world_->time_us() * 1e-6; }
 
  private:
-  leg_command_t HoldLegs() const {
-    leg_command_t cmd{};
-    cmd.utime = state_.utime;
-    const model::LegJointVector home = world_->model().home_leg_q();
-    const double weight = world_->model().total_mass() * 9.81 / 4.0;
-    for (int leg = 0; leg < 4; ++leg) {
-      const auto& lm = world_->model().leg(static_cast<model::LegId>(leg));
-      const Vector3d q(state_.leg_q[3 * leg], state_.leg_q[3 * leg + 1], state_.leg_q[3 * leg + 2]);
-      const Vector3d tau = -lm.FootJacobian(q).transpose() * Vector3d(0, 0, weight);
-      for (int j = 0; j < 3; ++j) {
-        const int i = 3 * leg + j;
-        cmd.q_des[i] = home[i];
-        cmd.kp[i] = 400;
-        cmd.kd[i] = 26;
-        cmd.tau_ff[i] = tau[j];
-      }
-    }
-    return cmd;
-  }
+  leg_command_t HoldLegs() const { return testing::HoldLegs(*world_, state_); }
 
   // GROUND-TRUTH STAND-IN for the detector.
   void UpdateDetection() {

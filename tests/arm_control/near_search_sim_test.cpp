@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hold_legs.hpp"
 #include "quadsag/arm_control/arm_controller.hpp"
 #include "quadsag/perception/pipeline.hpp"
 #include "quadsag/render/renderer.hpp"
@@ -150,25 +151,7 @@ class NearScene {
   sim::World& world() { return *world_; }
 
  private:
-  // Joint PD on the stance plus each leg's static share of the weight.
-  leg_command_t HoldLegs() const {
-    leg_command_t cmd{};
-    cmd.utime = state_.utime;
-    const model::LegJointVector home = world_->model().home_leg_q();
-    const double weight = world_->model().total_mass() * 9.81 / 4.0;
-    for (int leg = 0; leg < 4; ++leg) {
-      const auto& lm = world_->model().leg(static_cast<model::LegId>(leg));
-      const Vector3d q(state_.leg_q[3 * leg], state_.leg_q[3 * leg + 1], state_.leg_q[3 * leg + 2]);
-      const Vector3d tau = -lm.FootJacobian(q).transpose() * Vector3d(0, 0, weight);
-      for (int j = 0; j < 3; ++j) {
-        cmd.q_des[3 * leg + j] = home[3 * leg + j];
-        cmd.kp[3 * leg + j] = 400;
-        cmd.kd[3 * leg + j] = 26;
-        cmd.tau_ff[3 * leg + j] = tau[j];
-      }
-    }
-    return cmd;
-  }
+  leg_command_t HoldLegs() const { return testing::HoldLegs(*world_, state_); }
 
   model::RobotDescription desc_;
   arm_control::ArmControlConfig config_;
