@@ -54,6 +54,9 @@ ArmController::ArmController(const model::ArmModel& arm, const ArmControlConfig&
            kin_.pose(ArmFrame::kEndEffector).linear();
   q_hold_ = config_.home_q;
   q_last_good_ = config_.home_q;
+  held_options_.min_opening = config_.object_min_opening;
+  held_options_.settle_time = config_.grip_settle_time;
+  held_options_.settle_speed = config_.grip_settle_speed;
 }
 
 bool ArmController::ReadState(const robot_state_t& s) {
@@ -457,13 +460,9 @@ void ArmController::FillStatus(const robot_state_t& state, const sag_command_t& 
   s.at_left_limit = azimuth >= circle_.left_limit - config_.azimuth_tolerance;
   s.at_right_limit = azimuth <= circle_.right_limit + config_.azimuth_tolerance;
   s.gripper_opening = state.gripper_opening;
-  HeldObjectOptions held;
-  held.min_opening = config_.object_min_opening;
-  held.settle_time = config_.grip_settle_time;
-  held.settle_speed = config_.grip_settle_speed;
   s.object_in_gripper =
       held_object_.Update(out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE,
-                          state.gripper_opening, state.gripper_force, config_.dt, held);
+                          state.gripper_opening, state.gripper_force, config_.dt, held_options_);
 }
 
 void ArmController::MakeHoldCommand(int64_t stamp) {

@@ -123,11 +123,8 @@ bool FitShape(ShapeKind kind, const Eigen::Matrix3Xf& points, const Eigen::Matri
   s.kind = kind;
   s.support_z = support;
   s.points = static_cast<int>(pts.size());
-  double lowest = 1e9, highest = -1e9;
-  for (const Eigen::Vector3d& p : pts) {
-    lowest = std::min(lowest, p.z());
-    highest = std::max(highest, p.z());
-  }
+  double lowest = 1e9;
+  for (const Eigen::Vector3d& p : pts) lowest = std::min(lowest, p.z());
 
   if (kind == ShapeKind::kSphere) {
     Eigen::Matrix4d AtA = Eigen::Matrix4d::Zero();
@@ -245,7 +242,6 @@ bool FitShape(ShapeKind kind, const Eigen::Matrix3Xf& points, const Eigen::Matri
     for (const Eigen::Vector3d& p : pts) sum += std::pow(s.SignedDistance(p), 2);
     s.rms = std::sqrt(sum / pts.size());
   }
-  (void)highest;
   if (!s.centre.allFinite() || !s.half_extents.allFinite())
     return Fail(why, "shape fit is not finite");
   if (s.rms > params.max_rms)

@@ -130,6 +130,7 @@ class ArmController {
   RotateYawPiGenerator rotate_pi_;
   servoing::WristServo servo_;
   HeldObjectDetector held_object_;
+  HeldObjectOptions held_options_;  // from the config, once
   bool has_good_state_ = false;
   int64_t last_state_utime_ = 0;
   ArmVector q_last_good_ = ArmVector::Zero();
