@@ -96,8 +96,9 @@ categories:
                   min_spacing: 0.3}
   # The target slides on the ground: before the grasp phase (while the robot searches and
   # walks) and during it (from about when the robot arrives, 8-14 s in the suite). Bottles and
-  # boxes only: the simulator sets an object's velocity during a segment and lets go after it,
-  # so a ball would roll on; friction stops a bottle or a box at once.
+  # boxes only: the simulator carries the object during a segment (its velocity set, translation
+  # only, sliding without friction) and lets go after it, so a ball would roll on; friction stops
+  # a bottle or a box at once, upright.
   - name: moving_before
     share: 0.05
     duration: 70

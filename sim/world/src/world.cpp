@@ -192,6 +192,7 @@ struct ObjectBody {
   double start_z = 0;
   int finger_contacts = 0;
   bool finger_contact[2] = {false, false};
+  bool carried = false;  // in a scenario motion segment this step: its contacts slide freely
 };
 
 struct ExternalForce {
@@ -341,7 +342,10 @@ void World::Impl::Collide(dGeomID a, dGeomID b) {
     }
     return 0.5;
   };
-  const double mu = std::min(friction_of(ia), friction_of(ib));
+  // A carried object slides on what it touches (see the scenario motion in Step()).
+  const bool carried = (ia.kind == GeomInfo::kObjectGeom && objects[ia.index].carried) ||
+                       (ib.kind == GeomInfo::kObjectGeom && objects[ib.index].carried);
+  const double mu = carried ? 0.0 : std::min(friction_of(ia), friction_of(ib));
   const double h = options->step;
   const double erp = h * options->contact_kp / (h * options->contact_kp + options->contact_kd);
   const double cfm = 1.0 / (h * options->contact_kp + options->contact_kd);
@@ -822,14 +826,21 @@ void World::StepPhysics() {
     w.gripper_force_applied = mode == arm_command_t::GRIPPER_CLOSE ? c.gripper_force : 0.0;
   }
 
-  // Scenario motion and external pushes.
+  // Scenario motion and external pushes. A motion segment carries the object as a sliding body,
+  // translation only, its contacts without friction: driven at its centre against its base's
+  // friction, a bottle or a box would otherwise tip over in the first centimetres and, lying,
+  // roll on for ever (ODE contacts have no rolling resistance). After the segment, friction
+  // stops it where it is.
   const double t = 1e-6 * static_cast<double>(time_us_);
   for (auto& o : w.objects) {
     if (!o.body) continue;
+    o.carried = false;
     for (const auto& m : o.spec.motion) {
       if (t >= m.t && t < m.t + m.duration) {
+        o.carried = true;
         const dReal* v = dBodyGetLinearVel(o.body);
         dBodySetLinearVel(o.body, m.v_W.x(), m.v_W.y(), m.v_W.z() != 0 ? m.v_W.z() : v[2]);
+        dBodySetAngularVel(o.body, 0, 0, 0);
       }
     }
     o.finger_contact[0] = o.finger_contact[1] = false;

@@ -112,7 +112,6 @@ TEST(World, StandsTenSecondsOnJointPdAtHome) {
   world.GetTruth(&truth);
   EXPECT_FALSE(truth.robot_fallen);
 }
-
 }  // namespace
 }  // namespace quadsag::sim
 
@@ -278,6 +277,73 @@ TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
   EXPECT_TRUE(truth.object_held);
   EXPECT_NEAR(state.gripper_opening, 2 * radius, 0.005);
 }
+
+// A scenario motion moves the object as a sliding, carried body (translation only): a tall
+// bottle pushed at its centre would otherwise tip over on its base's friction and, lying, roll on
+// forever (ODE has no rolling resistance), which is not the "slides, then friction stops it" the
+// scenarios describe. Tall thin bottles on grippy ground are the worst case.
+struct SlideCase {
+  const char* name;
+  ShapeType shape;
+  Vector3d size;
+  double friction, speed, duration;
+};
+
+class WorldSlide : public ::testing::TestWithParam<SlideCase> {};
+
+TEST_P(WorldSlide, AScenarioMotionSlidesTheObjectUprightAndFrictionStopsIt) {
+  const SlideCase& c = GetParam();
+  const auto desc = LoadRobot();
+  World world(desc, WorldOptions{});
+  SceneSpec scene = EmptyScene(desc.trunk.nominal_height);
+  ObjectSpec o;
+  o.name = "target";
+  o.class_name = c.shape == ShapeType::kBox ? "box" : "bottle";
+  o.shape = c.shape;
+  o.size = c.size;
+  o.mass = 0.3;
+  o.friction = c.friction;
+  const double half_height = c.shape == ShapeType::kBox ? 0.5 * c.size.z() : 0.5 * c.size.y();
+  const Vector3d p_W0(3.0, 1.0, half_height);
+  o.X_WO = Isometry3d(Eigen::Translation3d(p_W0));
+  const Vector3d v_W(0.6 * c.speed, -0.8 * c.speed, 0);
+  o.motion.push_back({1.0, c.duration, v_W});
+  scene.objects.push_back(o);
+  ASSERT_TRUE(world.Load(scene, nullptr));
+
+  sim_truth_t truth;
+  double max_tilt = 0;
+  const int steps = static_cast<int>((1.0 + c.duration + 3.0) / WorldOptions{}.step);
+  for (int k = 0; k < steps; ++k) {
+    world.Step();
+    world.GetTruth(&truth);
+    const auto& t = truth.objects[0];
+    const Eigen::Quaterniond q(t.quat_W[0], t.quat_W[1], t.quat_W[2], t.quat_W[3]);
+    const double tilt = std::acos(std::clamp((q * Vector3d::UnitZ()).z(), -1.0, 1.0));
+    max_tilt = std::max(max_tilt, tilt);
+  }
+  const auto& t = truth.objects[0];
+  const Vector3d p_W(t.p_W[0], t.p_W[1], t.p_W[2]);
+  const Vector3d moved = p_W - p_W0;
+  const double speed = Vector3d(t.v_W[0], t.v_W[1], t.v_W[2]).norm();
+  std::printf("%s: moved %.3f m (segment %.3f m), max tilt %.1f deg, final speed %.4f m/s\n",
+              c.name, moved.head<2>().norm(), c.speed * c.duration, max_tilt * 180 / M_PI, speed);
+  EXPECT_LT(max_tilt, 0.15) << "tipped";
+  EXPECT_LT(speed, 0.01) << "still moving 3 s after the segment";
+  // Where the segment takes it, plus a short slide while friction stops it.
+  EXPECT_NEAR(moved.head<2>().norm(), c.speed * c.duration, 0.03);
+  EXPECT_NEAR(p_W.z(), half_height, 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Objects, WorldSlide,
+    ::testing::Values(SlideCase{"tall_thin_bottle", ShapeType::kCylinder, Vector3d(0.028, 0.26, 0),
+                                1.0, 0.2, 3.0},
+                      SlideCase{"squat_bottle", ShapeType::kCylinder, Vector3d(0.04, 0.16, 0), 0.6,
+                                0.05, 6.0},
+                      SlideCase{"tall_box", ShapeType::kBox, Vector3d(0.04, 0.05, 0.16), 1.0, 0.2,
+                                2.0}),
+    [](const ::testing::TestParamInfo<SlideCase>& i) { return std::string(i.param.name); });
 
 }  // namespace
 }  // namespace quadsag::sim
