@@ -2,14 +2,13 @@
 
 #include <ode/ode.h>
 
-#include <cstdarg>
-#include <cstdio>
-#include <stdexcept>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 
 namespace quadsag::sim {
 namespace {
@@ -31,23 +30,33 @@ enum Category : unsigned long {
   kTrunk = 1 << 3,
   kLeg = 1 << 4,
   kFoot = 1 << 5,
-  kArm = 1 << 6,       // arm links that can reach the trunk (joint 3 onwards)
-  kArmNear = 1 << 7,   // arm links next to the mount: never tested against the trunk
+  kArm = 1 << 6,      // arm links that can reach the trunk (joint 3 onwards)
+  kArmNear = 1 << 7,  // arm links next to the mount: never tested against the trunk
   kFinger = 1 << 8,
 };
 constexpr unsigned long kEnvironment = kGround | kObject | kObstacle;
 unsigned long CollideMask(unsigned long category) {
   switch (category) {
-    case kGround: return kObject | kTrunk | kLeg | kFoot | kArm | kArmNear | kFinger;
-    case kObject: return kEnvironment | kTrunk | kLeg | kFoot | kArm | kArmNear | kFinger;
-    case kObstacle: return kObject | kTrunk | kLeg | kFoot | kArm | kArmNear | kFinger;
-    case kTrunk: return kEnvironment | kArm | kFinger;
-    case kLeg: return kEnvironment | kArm;
-    case kFoot: return kEnvironment;
-    case kArm: return kEnvironment | kTrunk | kLeg;
-    case kArmNear: return kEnvironment;
-    case kFinger: return kEnvironment | kTrunk;
-    default: return 0;
+    case kGround:
+      return kObject | kTrunk | kLeg | kFoot | kArm | kArmNear | kFinger;
+    case kObject:
+      return kEnvironment | kTrunk | kLeg | kFoot | kArm | kArmNear | kFinger;
+    case kObstacle:
+      return kObject | kTrunk | kLeg | kFoot | kArm | kArmNear | kFinger;
+    case kTrunk:
+      return kEnvironment | kArm | kFinger;
+    case kLeg:
+      return kEnvironment | kArm;
+    case kFoot:
+      return kEnvironment;
+    case kArm:
+      return kEnvironment | kTrunk | kLeg;
+    case kArmNear:
+      return kEnvironment;
+    case kFinger:
+      return kEnvironment | kTrunk;
+    default:
+      return 0;
   }
 }
 
@@ -63,7 +72,9 @@ Matrix3d FromOde(const dReal* R) {
     for (int c = 0; c < 3; ++c) m(r, c) = R[4 * r + c];
   return m;
 }
-Vector3d V(const dReal* p) { return Vector3d(p[0], p[1], p[2]); }
+Vector3d V(const dReal* p) {
+  return Vector3d(p[0], p[1], p[2]);
+}
 
 double WrapAngle(double a) {
   a = std::fmod(a + M_PI, 2 * M_PI);
@@ -135,9 +146,9 @@ std::string Text(const Vector3d& v) {
 }
 bool CheckPose(const Isometry3d& X, const std::string& what, std::string* error) {
   const Eigen::Matrix3d R = X.linear();
-  const bool rotation = R.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity())
-                                                 .cwiseAbs()
-                                                 .maxCoeff() < 1e-3;
+  const bool rotation =
+      R.allFinite() &&
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3;
   if (!Bounded(X.translation(), kMaxCoordinate)) {
     if (error)
       *error = what + ": position " + Text(X.translation()) + " is not finite or beyond " +
@@ -176,9 +187,9 @@ struct RobotBody {
 
 struct Actuator {
   dJointID joint = nullptr;
-  double q_offset = 0;        // angle at which the hinge was built (its ODE zero)
+  double q_offset = 0;  // angle at which the hinge was built (its ODE zero)
   double q = 0, qd = 0;
-  double tau = 0;             // last low-level torque
+  double tau = 0;  // last low-level torque
   bool continuous = false;
   double effort = 0;
   double ode_angle_prev = 0;  // for unwrapping continuous joints
@@ -277,11 +288,16 @@ namespace {
 
 dGeomID CreateShapeGeom(dSpaceID space, ShapeType type, const Vector3d& size) {
   switch (type) {
-    case ShapeType::kSphere: return dCreateSphere(space, size.x());
-    case ShapeType::kBox: return dCreateBox(space, size.x(), size.y(), size.z());
-    case ShapeType::kCylinder: return dCreateCylinder(space, size.x(), size.y());
-    case ShapeType::kCapsule: return dCreateCapsule(space, size.x(), size.y());
-    case ShapeType::kPlane: return dCreatePlane(space, 0, 0, 1, 0);
+    case ShapeType::kSphere:
+      return dCreateSphere(space, size.x());
+    case ShapeType::kBox:
+      return dCreateBox(space, size.x(), size.y(), size.z());
+    case ShapeType::kCylinder:
+      return dCreateCylinder(space, size.x(), size.y());
+    case ShapeType::kCapsule:
+      return dCreateCapsule(space, size.x(), size.y());
+    case ShapeType::kPlane:
+      return dCreatePlane(space, 0, 0, 1, 0);
   }
   return nullptr;
 }
@@ -325,20 +341,25 @@ void World::Impl::Collide(dGeomID a, dGeomID b) {
   if (ba == nullptr && bb == nullptr) return;
   const GeomInfo& ia = Info(a);
   const GeomInfo& ib = Info(b);
-  const int n = dCollide(a, b, options->max_contacts_per_pair, &contact_buffer[0].geom,
-                         sizeof(dContact));
+  const int n =
+      dCollide(a, b, options->max_contacts_per_pair, &contact_buffer[0].geom, sizeof(dContact));
   if (n <= 0) return;
 
   // Friction: the product rule would make a 1.0 finger on a 0.9 bottle 0.9; use the minimum of
   // the two surfaces' coefficients, with each robot surface having its own.
   auto friction_of = [&](const GeomInfo& i) {
     switch (i.kind) {
-      case GeomInfo::kGroundGeom: return options->ground_friction;
-      case GeomInfo::kFootGeom: return options->foot_friction;
-      case GeomInfo::kFingerGeom: return options->finger_friction;
+      case GeomInfo::kGroundGeom:
+        return options->ground_friction;
+      case GeomInfo::kFootGeom:
+        return options->foot_friction;
+      case GeomInfo::kFingerGeom:
+        return options->finger_friction;
       case GeomInfo::kObjectGeom:
-      case GeomInfo::kObstacleGeom: return objects[i.index].spec.friction;
-      case GeomInfo::kRobotGeom: return options->robot_friction;
+      case GeomInfo::kObstacleGeom:
+        return objects[i.index].spec.friction;
+      case GeomInfo::kRobotGeom:
+        return options->robot_friction;
     }
     return 0.5;
   };
@@ -346,6 +367,17 @@ void World::Impl::Collide(dGeomID a, dGeomID b) {
   const bool carried = (ia.kind == GeomInfo::kObjectGeom && objects[ia.index].carried) ||
                        (ib.kind == GeomInfo::kObjectGeom && objects[ib.index].carried);
   const double mu = carried ? 0.0 : std::min(friction_of(ia), friction_of(ib));
+  // Rolling resistance between a loose object and what it rests on (not the robot: the fingers
+  // hold by friction alone).
+  auto is_support = [](const GeomInfo& i) {
+    return i.kind == GeomInfo::kGroundGeom || i.kind == GeomInfo::kObstacleGeom ||
+           i.kind == GeomInfo::kObjectGeom;
+  };
+  const bool loose_object = (ia.kind == GeomInfo::kObjectGeom && ba != nullptr) ||
+                            (ib.kind == GeomInfo::kObjectGeom && bb != nullptr);
+  const double rolling = !carried && loose_object && is_support(ia) && is_support(ib)
+                             ? options->object_rolling_resistance
+                             : 0.0;
   const double h = options->step;
   const double erp = h * options->contact_kp / (h * options->contact_kp + options->contact_kd);
   const double cfm = 1.0 / (h * options->contact_kp + options->contact_kd);
@@ -373,6 +405,10 @@ void World::Impl::Collide(dGeomID a, dGeomID b) {
     c.surface.mu = mu;
     c.surface.soft_erp = erp;
     c.surface.soft_cfm = cfm;
+    if (rolling > 0) {
+      c.surface.mode |= dContactRolling;
+      c.surface.rho = c.surface.rho2 = c.surface.rhoN = rolling;
+    }
     dJointID j = dJointCreateContact(world, contacts, &c);
     dJointAttach(j, ba, bb);
     if (foot >= 0 && feedback_used < kMaxFeedback) {
@@ -479,11 +515,11 @@ World::World(const model::RobotDescription& robot, const WorldOptions& options)
     const model::JointLimitDescription* limits[3] = {&ld.haa_limit, &ld.hfe_limit, &ld.kfe_limit};
     for (int j = 0; j < 3; ++j) {
       const Isometry3d X_WL = X_WB0 * X_BL[j];
-      RobotBody rb = make_body(ld.name + "_" + links[j]->name, X_WL,
-                               MassProperties::From(links[j]->inertial));
+      RobotBody rb =
+          make_body(ld.name + "_" + links[j]->name, X_WL, MassProperties::From(links[j]->inertial));
       w.bodies.push_back(rb);
-      add_shapes(w.bodies.back(), X_WL, links[j]->shapes, Isometry3d::Identity(),
-                 kLeg, {j == 2 ? GeomInfo::kFootGeom : GeomInfo::kRobotGeom, j == 2 ? leg : -1});
+      add_shapes(w.bodies.back(), X_WL, links[j]->shapes, Isometry3d::Identity(), kLeg,
+                 {j == 2 ? GeomInfo::kFootGeom : GeomInfo::kRobotGeom, j == 2 ? leg : -1});
       dBodyID parent = j == 0 ? w.bodies[0].body : w.bodies[w.bodies.size() - 2].body;
       dJointID hinge = dJointCreateHinge(w.world, nullptr);
       dJointAttach(hinge, rb.body, parent);
@@ -557,8 +593,8 @@ World::World(const model::RobotDescription& robot, const WorldOptions& options)
     MassProperties m;
     m.mass = g.finger_mass;
     const double a = g.finger.depth, b = g.finger.width, c = g.finger.length;
-    m.inertia = (Eigen::Vector3d(b * b + c * c, a * a + c * c, a * a + b * b) * m.mass / 12.0)
-                    .asDiagonal();
+    m.inertia =
+        (Eigen::Vector3d(b * b + c * c, a * a + c * c, a * a + b * b) * m.mass / 12.0).asDiagonal();
     RobotBody rb = make_body(std::string(f == 0 ? "finger_left" : "finger_right"), X_WF, m);
     w.bodies.push_back(rb);
     dGeomID geom = dCreateBox(w.space, a, b, c);
@@ -598,7 +634,8 @@ void World::SetRobotConfiguration(const Isometry3d& X_WB, const LegJointVector& 
   Impl& w = *impl_;
   SetBodyPose(w.bodies[0].body, X_WB * w.bodies[0].X_LB);
   for (int leg = 0; leg < 4; ++leg) {
-    const auto X_BL = model_.leg(static_cast<model::LegId>(leg)).LinkPoses(q_legs.segment<3>(3 * leg));
+    const auto X_BL =
+        model_.leg(static_cast<model::LegId>(leg)).LinkPoses(q_legs.segment<3>(3 * leg));
     for (int j = 0; j < 3; ++j) {
       RobotBody& rb = w.bodies[1 + 3 * leg + j];
       SetBodyPose(rb.body, X_WB * X_BL[j] * rb.X_LB);
@@ -688,11 +725,20 @@ bool World::Load(const SceneSpec& scene, std::string* error) {
       o.body = dBodyCreate(w.world);
       dMass m;
       switch (s.shape) {
-        case ShapeType::kSphere: dMassSetSphereTotal(&m, s.mass, s.size.x()); break;
-        case ShapeType::kBox: dMassSetBoxTotal(&m, s.mass, s.size.x(), s.size.y(), s.size.z()); break;
-        case ShapeType::kCylinder: dMassSetCylinderTotal(&m, s.mass, 3, s.size.x(), s.size.y()); break;
-        case ShapeType::kCapsule: dMassSetCapsuleTotal(&m, s.mass, 3, s.size.x(), s.size.y()); break;
-        case ShapeType::kPlane: break;
+        case ShapeType::kSphere:
+          dMassSetSphereTotal(&m, s.mass, s.size.x());
+          break;
+        case ShapeType::kBox:
+          dMassSetBoxTotal(&m, s.mass, s.size.x(), s.size.y(), s.size.z());
+          break;
+        case ShapeType::kCylinder:
+          dMassSetCylinderTotal(&m, s.mass, 3, s.size.x(), s.size.y());
+          break;
+        case ShapeType::kCapsule:
+          dMassSetCapsuleTotal(&m, s.mass, 3, s.size.x(), s.size.y());
+          break;
+        case ShapeType::kPlane:
+          break;
       }
       dBodySetMass(o.body, &m);
       dGeomSetBody(o.geom, o.body);
@@ -706,8 +752,7 @@ bool World::Load(const SceneSpec& scene, std::string* error) {
                        s.X_WO.translation().z());
     }
     w.TagGeom(o.geom, s.is_static ? kObstacle : kObject,
-              {s.is_static ? GeomInfo::kObstacleGeom : GeomInfo::kObjectGeom,
-               static_cast<int>(i)});
+              {s.is_static ? GeomInfo::kObstacleGeom : GeomInfo::kObjectGeom, static_cast<int>(i)});
     o.start_z = s.X_WO.translation().z();
     VisualShape v;
     v.shape = s.shape;
@@ -783,13 +828,17 @@ void World::StepPhysics() {
 
   for (int i = 0; i < 12; ++i) {
     const leg_command_t& c = w.leg_cmd;
-    if (leg_damping_) ApplyJointLaw(w.legs[i], 0, w.legs[i].q, 0, 0, options_.leg_damping_kd);
-    else ApplyJointLaw(w.legs[i], c.tau_ff[i], c.q_des[i], c.qd_des[i], c.kp[i], c.kd[i]);
+    if (leg_damping_)
+      ApplyJointLaw(w.legs[i], 0, w.legs[i].q, 0, 0, options_.leg_damping_kd);
+    else
+      ApplyJointLaw(w.legs[i], c.tau_ff[i], c.q_des[i], c.qd_des[i], c.kp[i], c.kd[i]);
   }
   for (int i = 0; i < 7; ++i) {
     const arm_command_t& c = w.arm_cmd;
-    if (arm_damping_) ApplyJointLaw(w.arm[i], 0, w.arm[i].q, 0, 0, options_.arm_damping_kd);
-    else ApplyJointLaw(w.arm[i], c.tau_ff[i], c.q_des[i], c.qd_des[i], c.kp[i], c.kd[i]);
+    if (arm_damping_)
+      ApplyJointLaw(w.arm[i], 0, w.arm[i].q, 0, 0, options_.arm_damping_kd);
+    else
+      ApplyJointLaw(w.arm[i], c.tau_ff[i], c.q_des[i], c.qd_des[i], c.kp[i], c.kd[i]);
   }
 
   // Gripper: each finger's slider motor; closing pushes with at most the commanded force.
@@ -883,20 +932,24 @@ void World::StepPhysics() {
   dVector3 v;
   dBodyGetPointVel(w.bodies[0].body, p.x(), p.y(), p.z(), v);
   const Vector3d v_WB(v[0], v[1], v[2]);
-  w.imu_accel_B = X_WB_now.linear().transpose() *
-                  ((v_WB - w.v_WB_prev) / options_.step + Vector3d(0, 0, 9.81));
+  w.imu_accel_B =
+      X_WB_now.linear().transpose() * ((v_WB - w.v_WB_prev) / options_.step + Vector3d(0, 0, 9.81));
   w.v_WB_prev = v_WB;
   for (auto& o : w.objects) o.finger_contacts = o.finger_contact[0] + o.finger_contact[1];
 }
 
-Isometry3d World::X_WB() const { return impl_->bodies[0].LinkPose(); }
+Isometry3d World::X_WB() const {
+  return impl_->bodies[0].LinkPose();
+}
 
 Isometry3d World::X_WC() const {
   const Impl& w = *impl_;
   return w.bodies[w.arm_first + 6].LinkPose() * w.X_BraceletEE * w.X_EEC;
 }
 
-Isometry3d World::X_BC() const { return X_WB().inverse() * X_WC(); }
+Isometry3d World::X_BC() const {
+  return X_WB().inverse() * X_WC();
+}
 
 void World::GetRobotState(robot_state_t* s) const {
   const Impl& w = *impl_;
@@ -931,8 +984,8 @@ void World::GetRobotState(robot_state_t* s) const {
                          dJointGetSliderPosition(w.finger_joints[1]);
   s->gripper_opening = std::clamp(opening, 0.0, w.stroke);
   // A closing gripper that has stalled is pressing with its force limit.
-  const bool stalled = std::abs(dJointGetSliderPositionRate(w.finger_joints[0])) < 1e-3 &&
-                       s->gripper_opening > 1e-3;
+  const bool stalled =
+      std::abs(dJointGetSliderPositionRate(w.finger_joints[0])) < 1e-3 && s->gripper_opening > 1e-3;
   s->gripper_force = w.gripper_force_applied > 0 && stalled ? w.gripper_force_applied : 0.0;
   s->leg_mode = leg_damping_ ? robot_state_t::MODE_DAMPING : robot_state_t::MODE_COMMANDED;
   s->arm_mode = arm_damping_ ? robot_state_t::MODE_DAMPING : robot_state_t::MODE_COMMANDED;
@@ -977,8 +1030,8 @@ void World::GetTruth(sim_truth_t* t) const {
   t->target_name = scene_.target_name;
   const Vector3d z_B = X.linear().col(2);
   const double tilt = std::acos(std::clamp(z_B.z(), -1.0, 1.0));
-  t->robot_fallen = X.translation().z() < options_.fallen_height ||
-                    tilt > options_.fallen_tilt || w.trunk_ground_contact;
+  t->robot_fallen = X.translation().z() < options_.fallen_height || tilt > options_.fallen_tilt ||
+                    w.trunk_ground_contact;
   t->scenario = scene_.name;
 }
 
@@ -1028,8 +1081,8 @@ bool World::ApplyForce(const std::string& body, const Vector3d& f_W, double dura
                        std::string* error) {
   if (!Bounded(f_W, kMaxForce) || !std::isfinite(duration) || duration < 0 || duration > 3600) {
     if (error)
-      *error = "force " + Text(f_W) + " N for " + std::to_string(duration) +
-               " s on '" + body + "': not finite, beyond 10000 N per axis, or outside 0..3600 s";
+      *error = "force " + Text(f_W) + " N for " + std::to_string(duration) + " s on '" + body +
+               "': not finite, beyond 10000 N per axis, or outside 0..3600 s";
     return false;
   }
   auto it = impl_->named_bodies.find(body);

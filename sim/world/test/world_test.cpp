@@ -13,8 +13,8 @@ using Eigen::Vector3d;
 model::RobotDescription LoadRobot() {
   model::RobotDescription desc;
   std::string error;
-  EXPECT_TRUE(model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &desc,
-                                          &error))
+  EXPECT_TRUE(
+      model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &desc, &error))
       << error;
   return desc;
 }
@@ -48,9 +48,8 @@ leg_command_t HoldLegs(const World& world, const robot_state_t& state, double kp
   return cmd;
 }
 
-arm_command_t HoldArm(const World& world, const robot_state_t& state,
-                      const model::ArmVector& q_des, double kp, double kd,
-                      double payload_at_tcp = 0.0) {
+arm_command_t HoldArm(const World& world, const robot_state_t& state, const model::ArmVector& q_des,
+                      double kp, double kd, double payload_at_tcp = 0.0) {
   arm_command_t cmd{};
   cmd.utime = state.utime;
   model::ArmVector q;
@@ -252,10 +251,10 @@ TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
     if (k == 1199) {
       world.GetTruth(&truth);
       obj_z0 = truth.objects[0].p_W[2];
-      tcp_z0 = (world.X_WB() * arm.X_BA() *
-                arm.FramePose(ArmQ(state), model::ArmFrame::kToolCentre))
-                   .translation()
-                   .z();
+      tcp_z0 =
+          (world.X_WB() * arm.X_BA() * arm.FramePose(ArmQ(state), model::ArmFrame::kToolCentre))
+              .translation()
+              .z();
     }
   }
   world.GetRobotState(&state);
@@ -278,6 +277,47 @@ TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
   EXPECT_NEAR(state.gripper_opening, 2 * radius, 0.005);
 }
 
+// A loose object given a kick rolls to a stop (the world's object_rolling_resistance): without
+// it a nudged ball or lying bottle rolls on at constant speed for ever, out of any view.
+TEST(World, AKickedBallAndALyingBottleRollToAStop) {
+  const auto desc = LoadRobot();
+  World world(desc, WorldOptions{});
+  SceneSpec scene = EmptyScene(desc.trunk.nominal_height);
+  ObjectSpec ball;
+  ball.name = "ball";
+  ball.class_name = "ball";
+  ball.shape = ShapeType::kSphere;
+  ball.size = Vector3d(0.035, 0, 0);
+  ball.mass = 0.1;
+  ball.X_WO = Isometry3d(Eigen::Translation3d(3.0, 1.0, 0.035));
+  ball.motion.push_back({0.5, 0.1, Vector3d(0.3, 0, 0)});
+  scene.objects.push_back(ball);
+  ObjectSpec bottle;
+  bottle.name = "bottle";
+  bottle.class_name = "bottle";
+  bottle.shape = ShapeType::kCylinder;
+  bottle.size = Vector3d(0.03, 0.2, 0);
+  bottle.mass = 0.3;
+  bottle.X_WO = Isometry3d(Eigen::Translation3d(3.0, -1.0, 0.03)) *
+                Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX());  // axis along world y
+  bottle.motion.push_back({0.5, 0.1, Vector3d(0.3, 0, 0)});
+  scene.objects.push_back(bottle);
+  ASSERT_TRUE(world.Load(scene, nullptr));
+  sim_truth_t truth;
+  for (int k = 0; k < 4000; ++k) world.Step();
+  world.GetTruth(&truth);
+  for (int i = 0; i < 2; ++i) {
+    const auto& t = truth.objects[static_cast<std::size_t>(i)];
+    const double travelled = std::hypot(t.p_W[0] - 3.0, t.p_W[1] - (i == 0 ? 1.0 : -1.0));
+    const double speed = Vector3d(t.v_W[0], t.v_W[1], t.v_W[2]).norm();
+    std::printf("%s: rolled %.3f m after the kick (0.03 m carried), speed %.4f m/s at 4 s\n",
+                t.name.c_str(), travelled, speed);
+    EXPECT_LT(speed, 0.005) << t.name;
+    EXPECT_LT(travelled, 0.20) << t.name;
+    EXPECT_GT(travelled, 0.03) << t.name << ": it did roll";
+  }
+}
+
 // A scenario motion moves the object as a sliding, carried body (translation only): a tall
 // bottle pushed at its centre would otherwise tip over on its base's friction and, lying, roll on
 // forever (ODE has no rolling resistance), which is not the "slides, then friction stops it" the
@@ -288,6 +328,10 @@ struct SlideCase {
   Vector3d size;
   double friction, speed, duration;
 };
+
+void PrintTo(const SlideCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class WorldSlide : public ::testing::TestWithParam<SlideCase> {};
 
@@ -335,15 +379,16 @@ TEST_P(WorldSlide, AScenarioMotionSlidesTheObjectUprightAndFrictionStopsIt) {
   EXPECT_NEAR(p_W.z(), half_height, 0.01);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Objects, WorldSlide,
-    ::testing::Values(SlideCase{"tall_thin_bottle", ShapeType::kCylinder, Vector3d(0.028, 0.26, 0),
-                                1.0, 0.2, 3.0},
-                      SlideCase{"squat_bottle", ShapeType::kCylinder, Vector3d(0.04, 0.16, 0), 0.6,
-                                0.05, 6.0},
-                      SlideCase{"tall_box", ShapeType::kBox, Vector3d(0.04, 0.05, 0.16), 1.0, 0.2,
-                                2.0}),
-    [](const ::testing::TestParamInfo<SlideCase>& i) { return std::string(i.param.name); });
+INSTANTIATE_TEST_SUITE_P(Objects, WorldSlide,
+                         ::testing::Values(SlideCase{"tall_thin_bottle", ShapeType::kCylinder,
+                                                     Vector3d(0.028, 0.26, 0), 1.0, 0.2, 3.0},
+                                           SlideCase{"squat_bottle", ShapeType::kCylinder,
+                                                     Vector3d(0.04, 0.16, 0), 0.6, 0.05, 6.0},
+                                           SlideCase{"tall_box", ShapeType::kBox,
+                                                     Vector3d(0.04, 0.05, 0.16), 1.0, 0.2, 2.0}),
+                         [](const ::testing::TestParamInfo<SlideCase>& i) {
+                           return std::string(i.param.name);
+                         });
 
 }  // namespace
 }  // namespace quadsag::sim

@@ -12,15 +12,14 @@
 // command is older than the watchdog timeout gets joint damping only.
 //
 // Evaluation-only quantities (object poses, lifted/held, fallen) come from Truth().
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/leg_command_t.hpp"
@@ -33,27 +32,31 @@ namespace quadsag::sim {
 
 // Physics and driver settings; configs/sim/sim.yaml documents the chosen values.
 struct WorldOptions {
-  double step = 0.001;                 // s; the low-level loop runs once per step
-  int solver_iterations = 50;          // dWorldQuickStep iterations
-  double sor = 1.3;                    // successive over-relaxation factor
-  double erp = 0.2;                    // global error reduction
-  double cfm = 1e-9;                   // global constraint force mixing
+  double step = 0.001;         // s; the low-level loop runs once per step
+  int solver_iterations = 50;  // dWorldQuickStep iterations
+  double sor = 1.3;            // successive over-relaxation factor
+  double erp = 0.2;            // global error reduction
+  double cfm = 1e-9;           // global constraint force mixing
   double contact_surface_layer = 0.001;
   double contact_max_correcting_vel = 100;
-  double contact_kp = 1e6;             // N/m  (ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd))
-  double contact_kd = 100;             // N s/m
+  double contact_kp = 1e6;  // N/m  (ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd))
+  double contact_kd = 100;  // N s/m
   double ground_friction = 0.8;
   double foot_friction = 1.0;
   double finger_friction = 1.0;
-  double robot_friction = 0.5;         // other robot links
+  double robot_friction = 0.5;  // other robot links
+  // m: rolling resistance of a loose object on the ground, a table or an obstacle (the lever arm
+  // of the normal force that resists rolling and spinning). ODE contacts have none: a nudged
+  // ball or lying bottle would otherwise roll on for ever.
+  double object_rolling_resistance = 0.002;
   int max_contacts_per_pair = 4;
-  double watchdog_timeout = 0.05;      // s without a fresh command -> joint damping
-  double leg_damping_kd = 20;          // N m s/rad, watchdog damping of leg joints
-  double arm_damping_kd = 4;           // N m s/rad, watchdog damping of arm joints
-  double gripper_speed = 0.15;         // m/s of each finger
-  double gripper_open_force = 60;      // N, force limit while opening/holding position
-  double fallen_height = 0.25;         // m: trunk below this counts as fallen
-  double fallen_tilt = 1.0;            // rad: roll or pitch beyond this counts as fallen
+  double watchdog_timeout = 0.05;  // s without a fresh command -> joint damping
+  double leg_damping_kd = 20;      // N m s/rad, watchdog damping of leg joints
+  double arm_damping_kd = 4;       // N m s/rad, watchdog damping of arm joints
+  double gripper_speed = 0.15;     // m/s of each finger
+  double gripper_open_force = 60;  // N, force limit while opening/holding position
+  double fallen_height = 0.25;     // m: trunk below this counts as fallen
+  double fallen_tilt = 1.0;        // rad: roll or pitch beyond this counts as fallen
 
   template <class A>
   void Serialize(A* a);
@@ -85,8 +88,8 @@ struct SceneSpec {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // initial trunk pose
   std::optional<model::ArmVector> arm_q;                   // default: the arm's home posture
   std::vector<ObjectSpec> objects;
-  std::string target_name;     // object whose lift/hold is judged (may be empty)
-  double lift_height = 0.10;   // m above its start for object_lifted
+  std::string target_name;    // object whose lift/hold is judged (may be empty)
+  double lift_height = 0.10;  // m above its start for object_lifted
 };
 
 // A visual primitive with its current world pose, for the camera renderer.
@@ -95,7 +98,7 @@ struct VisualShape {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // as ObjectSpec::size
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
   std::array<uint8_t, 3> color{128, 128, 128};
-  int id = 0;                  // 0 ground, 1.. robot links, 1000 + i objects
+  int id = 0;  // 0 ground, 1.. robot links, 1000 + i objects
   bool robot = false;
 };
 
@@ -181,6 +184,8 @@ void WorldOptions::Serialize(A* a) {
   a->Visit("foot_friction", &foot_friction, config::Bounds{0.0, 10.0});
   a->Visit("finger_friction", &finger_friction, config::Bounds{0.0, 10.0});
   a->Visit("robot_friction", &robot_friction, config::Bounds{0.0, 10.0});
+  a->VisitOptional("object_rolling_resistance", &object_rolling_resistance,
+                   config::Bounds{0.0, 0.1});
   a->Visit("max_contacts_per_pair", &max_contacts_per_pair, config::Bounds{1, 64});
   a->Visit("watchdog_timeout", &watchdog_timeout, config::Bounds{0.001, 10.0});
   a->Visit("leg_damping_kd", &leg_damping_kd, config::Bounds{0.0, 1e3});
