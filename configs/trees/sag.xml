@@ -6,7 +6,8 @@
   max_grasps, max_grasp_attempts, max_search_rotations, max_reacquisitions, ee_object_distance,
   yaw_tolerance, target_tolerance (YAML key target_moved_tolerance), reobserve_timeout_msec
   (reobserve_timeout_s), hold_verify_msec (hold_verify_s), close_view_shift
-  (close_view_max_shift). The subtrees share the main blackboard (_autoremap).
+  (close_view_max_shift), still_tolerance, still_msec (still_window_s), still_timeout_msec
+  (still_timeout_s), still_max_offset. The subtrees share the main blackboard (_autoremap).
 -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
   <BehaviorTree ID="SAG">
@@ -107,6 +108,12 @@
         <TargetVisible name="TargetTracked" within_msec="{lost_timeout_msec}"/>
         <Sequence name="DetectAndRequest">
           <SetDetectorTarget name="DetectGraspClass" class="{grasp_class}"/>
+          <!-- Grasps are computed for a still object; one that slid out of reach is
+               approached again (moved). -->
+          <Timeout name="StillTimeout" msec="{still_timeout_msec}">
+            <WaitUntilStill tolerance="{still_tolerance}" msec="{still_msec}"
+                            max_offset="{still_max_offset}" moved="{target_moved}"/>
+          </Timeout>
           <Timeout name="GraspReplyTimeout" msec="{grasp_timeout_msec}">
             <RequestGrasps class="{grasp_class}" max_grasps="{max_grasps}"/>
           </Timeout>
@@ -230,6 +237,12 @@
     </Action>
     <Action ID="WristAboveGrasp"/>
     <Action ID="WaitForSighting"/>
+    <Action ID="WaitUntilStill">
+      <input_port name="tolerance" type="double" default="0.02">m, how far a still target's sightings spread</input_port>
+      <input_port name="msec" type="int" default="600">time the target must stay within tolerance</input_port>
+      <input_port name="max_offset" type="double" default="0.25">m, off the approach's end distance</input_port>
+      <output_port name="moved" type="bool">set true when it slid out of reach</output_port>
+    </Action>
     <Action ID="SelectBestGrasp">
       <output_port name="index" type="int">the best candidate of a reply not used yet</output_port>
       <input_port name="near_previous" type="double" default="0">m; &gt; 0: only a candidate this close to the replaced one, else the replaced one</input_port>

@@ -64,6 +64,12 @@ struct FakeArmController {
   std::map<int, int> active;  // bit (base bits << 16, side units keyed by side too) -> steps
   bool object_visible = false;
   double object_distance = 1.5;  // ARM_STATUS.ee_object_distance while visible (m)
+  FakeArmController() {
+    // The end-effector where the walk leaves it: 0.6 m short of the fake grasps (grasp_at).
+    st.p_W_ee[0] = 0.60;
+    st.p_W_ee[1] = 0.10;
+    st.p_W_ee[2] = 0.50;
+  }
   std::vector<bool> holds;       // per close: does the gripper close on the object?
   int closes = 0;
   int close_steps = 0;
@@ -254,8 +260,10 @@ TEST_F(SagTreeTest, FullSearchApproachGraspSequence) {
       // Approach.
       "arm=WRIST_POSITION|VISUAL_SERVOING base=ROTATE_YAW_AS_EE trot",
       "arm=WRIST_POSITION|VISUAL_SERVOING base=MOVE_FORWARD_DISTANCE|ROTATE_YAW_AS_EE trot",
-      // Grasp: detector switch and grasp request (far view) hold the robot.
+      // Grasp: the detector switches to the grasp class (held), the camera stays on the
+      // target until it is seen still (here: no depth, the window passes), then the request.
       "arm=- base=MAINTAIN_POSE",
+      "arm=WRIST_POSITION|VISUAL_SERVOING base=MAINTAIN_POSE",
       "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MAINTAIN_POSE open grasp#11",
       "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11",
       // Pitched, then held so while the close view is requested ...
@@ -549,6 +557,46 @@ TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
   EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), false);
   EXPECT_EQ(arm.closes, 1);
   EXPECT_EQ(step_allocations, 0);
+}
+
+// Grasps are requested for a still object: a sliding one is watched (the camera servoing, the
+// base standing) until its sightings stay within 2 cm for 0.6 s; then the request goes out.
+TEST_F(SagTreeTest, GraspsAreRequestedOnlyOnceTheTargetIsStill) {
+  Create();
+  arm.object_visible = true;
+  double x = grasp_at[0], y = grasp_at[1];
+  SeeAt(x, y, grasp_at[2]);
+  ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kGrasp; }));
+  // 3 s sliding sideways at 0.1 m/s (2 mm per 50 Hz tick), then still.
+  for (int i = 0; i < 150; ++i) {
+    y += 0.002;
+    SeeAt(x, y, grasp_at[2]);
+    const SagOutputs& o = StepOnce();
+    ASSERT_FALSE(o.has_grasp_request) << "requested while it slid, tick " << i;
+    ASSERT_EQ(o.phase, Phase::kGrasp);
+    EXPECT_EQ(o.command.arm_units, int32_t{Cmd::ARM_WRIST_POSITION} | int32_t{Cmd::ARM_VISUAL_SERVOING}) << i;
+  }
+  int ticks = 0;
+  ASSERT_TRUE(StepUntil([&](const SagOutputs& o) { return ++ticks, o.has_grasp_request; }, 100));
+  // 0.6 s (30 ticks) from the first sighting within 2 cm of where it stopped: up to 10 ticks
+  // of the slide's end are inside the tolerance already.
+  EXPECT_GE(ticks, 20);
+  EXPECT_LE(ticks, 32);
+  EXPECT_EQ(grasp_requests, 1);
+  EXPECT_EQ(step_allocations, 0);
+}
+
+// An object that slid away and stopped beyond the approach's reach (0.45 m farther than the
+// walk left the end-effector) is approached again rather than grasped at.
+TEST_F(SagTreeTest, ATargetStillOutOfReachIsApproachedAgain) {
+  Create();
+  arm.object_visible = true;
+  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
+  ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kGrasp; }));
+  SeeAt(grasp_at[0] + 0.45, grasp_at[1], grasp_at[2]);
+  ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kSearch; }, 100));
+  EXPECT_EQ(grasp_requests, 0);
+  EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), true);
 }
 
 // The reference of the moved check is taken again once the wrist camera is above the object:

@@ -267,6 +267,77 @@ class WaitForSighting : public StatefulActionNode {
   int64_t start_us_ = 0;
 };
 
+// RUNNING until the target has stayed still: its fresh 3D sightings within `tolerance` of one
+// another for `msec` of frame time (the camera keeps servoing on it meanwhile, the base
+// standing). A grasp computed on a sliding object is for a spot it has left. Once still, an
+// object that slid out of the approach's reach (its end-effector distance off
+// ee_object_distance by more than `max_offset`) fails the node with moved = true: the robot
+// approaches it again. Without any 3D sighting (no depth) the window passes. The timeout is a
+// Timeout decorator in the tree.
+class WaitUntilStill : public StatefulActionNode {
+ public:
+  WaitUntilStill(const NodeConfig& c, SagContext* ctx) : StatefulActionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<double>("tolerance", 0.02, "m, how far a still target's sightings spread"),
+            InputPort<int>("msec", 600, "time the target must stay within tolerance"),
+            InputPort<double>("max_offset", 0.25, "m, off the approach's end distance"),
+            OutputPort<bool>("moved", "set true when it slid out of reach")};
+  }
+
+ protected:
+  NodeStatus OnStart() override {
+    if (!GetInput("tolerance", &tolerance_) || !GetInput("msec", &msec_) ||
+        !GetInput("max_offset", &max_offset_) || tolerance_ <= 0 || msec_ < 0 ||
+        max_offset_ <= 0)
+      return NodeStatus::kFailure;
+    has_reference_ = false;
+    last_used_us_ = -1;
+    start_us_ = ctx_->now_us;
+    return OnRunning();
+  }
+  NodeStatus OnRunning() override {
+    sag_command_t& cmd = ctx_->out->command;
+    cmd.arm_units |= Bit(Cmd::ARM_WRIST_POSITION) | Bit(Cmd::ARM_VISUAL_SERVOING);
+    const int64_t window_us = int64_t{msec_} * 1000;
+    if (!has_reference_ && ctx_->now_us - start_us_ >= window_us &&
+        !FreshTarget3d(*ctx_, window_us))
+      return NodeStatus::kSuccess;
+    if (!ctx_->has_target_3d || ctx_->target_3d_us == last_used_us_ ||
+        ctx_->target_3d_us < start_us_ - window_us)
+      return NodeStatus::kRunning;
+    last_used_us_ = ctx_->target_3d_us;
+    const auto& p = ctx_->p_W_target;
+    if (!has_reference_ || std::hypot(p[0] - reference_[0], p[1] - reference_[1]) > tolerance_) {
+      reference_ = {p[0], p[1]};
+      reference_us_ = ctx_->target_3d_us;
+      has_reference_ = true;
+      return NodeStatus::kRunning;
+    }
+    if (ctx_->target_3d_us - reference_us_ < window_us) return NodeStatus::kRunning;
+    if (ctx_->has_arm_status) {
+      const arm_status_t& st = ctx_->arm_status;
+      const double d = std::hypot(p[0] - st.p_W_ee[0], p[1] - st.p_W_ee[1]);
+      if (std::abs(d - ctx_->options.ee_object_distance) > max_offset_) {
+        SetOutput("moved", true);
+        return NodeStatus::kFailure;
+      }
+    }
+    return NodeStatus::kSuccess;
+  }
+  void OnHalted() override {}
+
+ private:
+  SagContext* ctx_;
+  double tolerance_ = 0.02;
+  int msec_ = 600;
+  double max_offset_ = 0.25;
+  bool has_reference_ = false;
+  std::array<double, 2> reference_{};
+  int64_t reference_us_ = 0;
+  int64_t last_used_us_ = -1;
+  int64_t start_us_ = 0;
+};
+
 // Keeps the robot placed for the selected grasp while its child runs (a view or a grasp request
 // takes a while): the wrist above the grasp with the camera servoing on the target, the trunk
 // crouched and pitched for it, the gripper open. Contributes only while the child is RUNNING,
@@ -698,6 +769,7 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   }
   factory->Register<TargetNearGrasp>("TargetNearGrasp", ctx);
   factory->Register<WaitForSighting>("WaitForSighting", ctx);
+  factory->Register<WaitUntilStill>("WaitUntilStill", ctx);
   factory->Register<NoteTargetAtGrasp>("NoteTargetAtGrasp", ctx);
   factory->Register<SelectBestGrasp>("SelectBestGrasp", ctx);
   factory->Register<TargetVisible>("TargetVisible", ctx);

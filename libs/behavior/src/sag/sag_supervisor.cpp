@@ -137,6 +137,10 @@ bool SagSupervisor::Init(const SagOptions& options, std::string_view xml, const 
   set_int("reobserve_timeout_msec", ms(options.reobserve_timeout_s));
   set_int("hold_verify_msec", ms(options.hold_verify_s));
   set_double("close_view_shift", options.close_view_max_shift);
+  set_double("still_tolerance", options.still_tolerance);
+  set_int("still_msec", ms(options.still_window_s));
+  set_int("still_timeout_msec", ms(options.still_timeout_s));
+  set_double("still_max_offset", options.still_max_offset);
   if (!ok) {
     if (error)
       *error = source + ": blackboard entry '" + bad + "' has the wrong type for its option";

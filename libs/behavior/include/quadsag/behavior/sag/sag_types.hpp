@@ -53,6 +53,14 @@ struct SagOptions {
   // is reached from where the base is; standing up and walking again to re-place it moves the
   // hand over the object (it knocked a lying bottle away).
   double close_view_max_shift = 0.04;
+  // Before the first grasp request the target must stay still: its sightings within
+  // still_tolerance (m) of one another for still_window_s, waited for up to still_timeout_s;
+  // still but farther than still_max_offset (m) from the approach's end distance, it is
+  // approached again. A sliding object's view-to-view spread is about 1 cm with the base standing.
+  double still_tolerance = 0.02;
+  double still_window_s = 0.6;
+  double still_timeout_s = 8.0;
+  double still_max_offset = 0.25;
 
   template <class A>
   void Serialize(A* a) {
@@ -74,6 +82,10 @@ struct SagOptions {
     a->VisitOptional("reobserve_timeout_s", &reobserve_timeout_s, config::Bounds{0.1, 30.0});
     a->VisitOptional("hold_verify_s", &hold_verify_s, config::Bounds{0.0, 10.0});
     a->VisitOptional("close_view_max_shift", &close_view_max_shift, config::Bounds{0.0, 0.5});
+    a->VisitOptional("still_tolerance", &still_tolerance, config::Bounds{1e-3, 0.5});
+    a->VisitOptional("still_window_s", &still_window_s, config::Bounds{0.0, 10.0});
+    a->VisitOptional("still_timeout_s", &still_timeout_s, config::Bounds{0.1, 60.0});
+    a->VisitOptional("still_max_offset", &still_max_offset, config::Bounds{0.01, 5.0});
   }
   bool IsValid(std::string* error) const;
 };
