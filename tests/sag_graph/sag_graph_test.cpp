@@ -181,5 +181,17 @@ TEST(SagGraph, GraspsTheBottleOnTheGround) {
   EXPECT_FALSE(r.fell);
 }
 
+// Issue 16 item 8: the bottle slides 0.3 m while the base is placed for its grasp. The phase
+// notices it, the robot approaches it again at its new place and grasps it there; the fingers
+// close once, on the bottle (measured: moved at 9.5 s, grasped at 32.7 s, 1 close, 0 displaced).
+TEST(SagGraph, ABottleThatSlidesAwayDuringTheGraspPhaseIsFollowedAndGrasped) {
+  const MissionResult r = RunMission("configs/scenarios/bottle_moving_grasp.yaml", 90.0);
+  EXPECT_TRUE(r.grasped) << "highest lift " << r.max_lift << " m, last phase " << r.last_phase;
+  EXPECT_EQ(r.closes, 1) << "a close on the spot it left, or a failed one";
+  EXPECT_EQ(r.displaced_closes, 0);
+  EXPECT_LT(r.t_grasped, 50.0);
+  EXPECT_FALSE(r.fell);
+}
+
 }  // namespace
 }  // namespace quadsag
