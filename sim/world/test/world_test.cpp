@@ -277,29 +277,32 @@ TEST(World, GripperLiftsAHalfKiloCylinderWithoutSlipping) {
   EXPECT_NEAR(state.gripper_opening, 2 * radius, 0.005);
 }
 
+// A loose object of class `name` (its name too).
+ObjectSpec LooseObject(const std::string& name, ShapeType shape, const Vector3d& size, double mass,
+                       const Isometry3d& X_WO) {
+  ObjectSpec o;
+  o.name = name;
+  o.class_name = name;
+  o.shape = shape;
+  o.size = size;
+  o.mass = mass;
+  o.X_WO = X_WO;
+  return o;
+}
+
 // A loose object given a kick rolls to a stop (the world's object_rolling_resistance): without
 // it a nudged ball or lying bottle rolls on at constant speed for ever, out of any view.
 TEST(World, AKickedBallAndALyingBottleRollToAStop) {
   const auto desc = LoadRobot();
   World world(desc, WorldOptions{});
   SceneSpec scene = EmptyScene(desc.trunk.nominal_height);
-  ObjectSpec ball;
-  ball.name = "ball";
-  ball.class_name = "ball";
-  ball.shape = ShapeType::kSphere;
-  ball.size = Vector3d(0.035, 0, 0);
-  ball.mass = 0.1;
-  ball.X_WO = Isometry3d(Eigen::Translation3d(3.0, 1.0, 0.035));
+  ObjectSpec ball = LooseObject("ball", ShapeType::kSphere, Vector3d(0.035, 0, 0), 0.1,
+                                Isometry3d(Eigen::Translation3d(3.0, 1.0, 0.035)));
   ball.motion.push_back({0.5, 0.1, Vector3d(0.3, 0, 0)});
   scene.objects.push_back(ball);
-  ObjectSpec bottle;
-  bottle.name = "bottle";
-  bottle.class_name = "bottle";
-  bottle.shape = ShapeType::kCylinder;
-  bottle.size = Vector3d(0.03, 0.2, 0);
-  bottle.mass = 0.3;
-  bottle.X_WO = Isometry3d(Eigen::Translation3d(3.0, -1.0, 0.03)) *
-                Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX());  // axis along world y
+  ObjectSpec bottle = LooseObject("bottle", ShapeType::kCylinder, Vector3d(0.03, 0.2, 0), 0.3,
+                                  Isometry3d(Eigen::Translation3d(3.0, -1.0, 0.03)) *
+                                      Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX()));  // axis y
   bottle.motion.push_back({0.5, 0.1, Vector3d(0.3, 0, 0)});
   scene.objects.push_back(bottle);
   ASSERT_TRUE(world.Load(scene, nullptr));
@@ -340,16 +343,11 @@ TEST_P(WorldSlide, AScenarioMotionSlidesTheObjectUprightAndFrictionStopsIt) {
   const auto desc = LoadRobot();
   World world(desc, WorldOptions{});
   SceneSpec scene = EmptyScene(desc.trunk.nominal_height);
-  ObjectSpec o;
-  o.name = "target";
-  o.class_name = c.shape == ShapeType::kBox ? "box" : "bottle";
-  o.shape = c.shape;
-  o.size = c.size;
-  o.mass = 0.3;
-  o.friction = c.friction;
   const double half_height = c.shape == ShapeType::kBox ? 0.5 * c.size.z() : 0.5 * c.size.y();
   const Vector3d p_W0(3.0, 1.0, half_height);
-  o.X_WO = Isometry3d(Eigen::Translation3d(p_W0));
+  ObjectSpec o = LooseObject(c.shape == ShapeType::kBox ? "box" : "bottle", c.shape, c.size, 0.3,
+                             Isometry3d(Eigen::Translation3d(p_W0)));
+  o.friction = c.friction;
   const Vector3d v_W(0.6 * c.speed, -0.8 * c.speed, 0);
   o.motion.push_back({1.0, c.duration, v_W});
   scene.objects.push_back(o);
