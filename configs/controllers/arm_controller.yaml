@@ -50,6 +50,7 @@ pose_kp_rotation: 25
 pose_kd_rotation: 2.0
 null_kp: 4
 null_kd: 1.0
+pose_pinv_damping: 0.02     # damping of the tool Jacobian's pseudo-inverse
 grasp_speed: 0.08
 grasp_position_tolerance: 0.015
 grasp_orientation_tolerance: 0.08
@@ -58,6 +59,7 @@ grasp_orientation_tolerance: 0.08
 pregrasp_position_tolerance: 0.012
 pregrasp_orientation_tolerance: 0.10
 pregrasp_max_wait: 2.0
+grasp_restart_distance: 1.0e-6   # m: a command grasp that moved more restarts the path
 
 # ---- base reference generators
 maintain_kp: 1.0

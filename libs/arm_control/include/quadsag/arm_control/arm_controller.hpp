@@ -22,10 +22,16 @@
 #include <optional>
 
 #include "quadsag/arm_command_t.hpp"
+#include "quadsag/arm_control/arbiter.hpp"
+#include "quadsag/arm_control/arm_unit.hpp"
 #include "quadsag/arm_control/config.hpp"
+#include "quadsag/arm_control/ee_units.hpp"
 #include "quadsag/arm_control/generators.hpp"
+#include "quadsag/arm_control/grasp_pose_unit.hpp"
 #include "quadsag/arm_control/held_object.hpp"
+#include "quadsag/arm_control/joint_units.hpp"
 #include "quadsag/arm_control/torque_laws.hpp"
+#include "quadsag/arm_control/wrist_units.hpp"
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/base_command_t.hpp"
 #include "quadsag/detections_t.hpp"
@@ -52,9 +58,6 @@ struct ArmControllerCounters {
   int64_t stale_state_holds = 0;
 };
 
-enum class UpperMode { kJointHold, kHome, kWristImpedance, kWristHold, kPose };
-enum class LowerMode { kJointHold, kHome, kServo, kEeImpedance, kPose };
-
 class ArmController {
  public:
   // `arm` is copied (the controller sets its gravity from the trunk attitude each tick).
@@ -74,15 +77,16 @@ class ArmController {
   LowerMode lower_mode() const { return lower_mode_; }
   // Latest wrist target (A) and camera orientation target (A), for plots and tests.
   const Eigen::Vector3d& wrist_target_A() const { return wrist_target_A_; }
-  const servoing::WristServo& servo() const { return servo_; }
+  const servoing::WristServo& servo() const { return visual_servoing_.servo(); }
 
  private:
   bool ReadState(const robot_state_t& state);
   void ReadDetection(const detections_t* latest, int64_t utime);
+  ArmContext Context(const sag_command_t& sag, int32_t arm_units) const;
+  ArmUnit& Unit(ArmUnitId id);
   void StartUnits(const sag_command_t& sag, int32_t arm_units, int32_t base_units);
   void RunArm(const sag_command_t& sag, int32_t arm_units);
   void RunBase(const sag_command_t& sag, int32_t base_units);
-  void SetJointPd(int joint, double q_des, double qd_des, double kp, double kd);
   void FillGripper(const robot_state_t& state, const sag_command_t& sag);
   void FillStatus(const robot_state_t& state, const sag_command_t& sag, int32_t arm_units,
                   int32_t base_units);
@@ -95,21 +99,26 @@ class ArmController {
   Eigen::Matrix3d R_CEE_ = Eigen::Matrix3d::Identity();  // camera -> end-effector, constant
 
   // Per-tick workspace.
-  ArmVector q_ = ArmVector::Zero(), qd_ = ArmVector::Zero(), tau_ = ArmVector::Zero();
-  model::ArmKinematics kin_;
-  model::ArmJacobian J_ee_ = model::ArmJacobian::Zero(), J_cam_ = model::ArmJacobian::Zero(),
-                     J_tool_ = model::ArmJacobian::Zero();
-  Eigen::Isometry3d X_WB_ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d v_WB_W_ = Eigen::Vector3d::Zero(), w_WB_B_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_A_wrist_ = Eigen::Vector3d::Zero();
-  std::optional<Eigen::Vector3d> p_W_object_;
-  bool target_visible_ = false;
-  double feature_x_ = 0, feature_y_ = 0, feature_depth_ = 0;
+  ArmTick tick_;
+  ArmVector tau_ = ArmVector::Zero();
   Eigen::Vector2d image_error_px_ = Eigen::Vector2d::Zero();
   double image_error_norm_ = 0;
   EeObjectGeometry ee_object_;
   int32_t reached_ = 0;
   Eigen::Vector3d wrist_target_A_ = Eigen::Vector3d::Zero();
+
+  // The arm units (ArmUnitId), each owning its state.
+  GraspPoseUnit grasp_pose_;
+  WristAdjustHeightUnit wrist_adjust_height_;
+  WristPositionUnit wrist_position_;
+  WristCircleUnit wrist_circle_;
+  PostureUnit look_near_;
+  PostureUnit home_posture_;
+  WristHoldUnit wrist_hold_;
+  VisualServoingUnit visual_servoing_;
+  EeLookBackUnit ee_look_back_;
+  EeHeightRollUnit ee_height_roll_;
+  JointHoldUnit joint_hold_;
 
   // Explicit controller state.
   int32_t prev_arm_units_ = -1, prev_base_units_ = -1;
@@ -117,18 +126,8 @@ class ArmController {
   UpperMode upper_mode_ = UpperMode::kJointHold;
   LowerMode lower_mode_ = LowerMode::kJointHold;
   bool has_mode_ = false;
-  ArmVector q_hold_ = ArmVector::Zero();
-  Eigen::Vector3d wrist_hold_A_ = Eigen::Vector3d::Zero();
-  WristCircleGenerator wrist_circle_;
-  WristPositionGenerator wrist_position_;
-  WristHeightGenerator wrist_height_;
-  EeHeightRollGenerator ee_height_roll_;
-  EeLookBackGenerator ee_look_back_;
-  GraspPoseGenerator grasp_pose_;
-  Eigen::Vector3d grasp_started_for_ = Eigen::Vector3d::Constant(1e9);
   MaintainPoseGenerator maintain_pose_;
   RotateYawPiGenerator rotate_pi_;
-  servoing::WristServo servo_;
   HeldObjectDetector held_object_;
   HeldObjectOptions held_options_;  // from the config, once
   bool has_good_state_ = false;

@@ -87,6 +87,7 @@ struct ArmControlConfig {
   double pose_kp_position = 600, pose_kd_position = 50;  // N/m, N s/m
   double pose_kp_rotation = 25, pose_kd_rotation = 2.0;  // N m/rad, N m s/rad
   double null_kp = 4, null_kd = 1.0;  // posture in the null space (towards home_q)
+  double pose_pinv_damping = 0.02;    // damping of the tool Jacobian's pseudo-inverse
   double grasp_speed = 0.08;          // m/s along the approach line
   double grasp_position_tolerance = 0.015;
   double grasp_orientation_tolerance = 0.08;
@@ -95,6 +96,8 @@ struct ArmControlConfig {
   double pregrasp_position_tolerance = 0.012;    // m
   double pregrasp_orientation_tolerance = 0.10;  // rad
   double pregrasp_max_wait = 2.0;                // s
+  // m: a command grasp that moved more than this restarts the path from the tool's pose.
+  double grasp_restart_distance = 1e-6;
 
   // ---- base reference generators
   double maintain_kp = 1.0;          // 1/s, position and yaw hold
@@ -174,6 +177,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("pose_kd_rotation", &pose_kd_rotation, Bounds{0.0, 1e2});
   a->VisitOptional("null_kp", &null_kp, Bounds{0.0, 1e3});
   a->VisitOptional("null_kd", &null_kd, Bounds{0.0, 1e2});
+  a->VisitOptional("pose_pinv_damping", &pose_pinv_damping, Bounds{0.0, 1.0});
   a->VisitOptional("grasp_speed", &grasp_speed, Bounds{1e-3, 1.0});
   a->VisitOptional("grasp_position_tolerance", &grasp_position_tolerance, Bounds{1e-4, 0.2});
   a->VisitOptional("grasp_orientation_tolerance", &grasp_orientation_tolerance, Bounds{1e-4, 1.0});
@@ -181,6 +185,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("pregrasp_orientation_tolerance", &pregrasp_orientation_tolerance,
                    Bounds{1e-4, 1.0});
   a->VisitOptional("pregrasp_max_wait", &pregrasp_max_wait, Bounds{0.0, 30.0});
+  a->VisitOptional("grasp_restart_distance", &grasp_restart_distance, Bounds{0.0, 0.1});
   a->VisitOptional("maintain_kp", &maintain_kp, Bounds{0.0, 20.0});
   a->VisitOptional("yaw_kp", &yaw_kp, Bounds{0.0, 20.0});
   a->VisitOptional("max_yaw_rate", &max_yaw_rate, Bounds{0.0, 3.0});

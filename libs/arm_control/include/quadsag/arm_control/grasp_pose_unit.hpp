@@ -1,0 +1,22 @@
+#pragma once
+// ARM_GRASP_POSE: pose impedance of the tool centre on all joints along the grasp path
+// (GraspPoseGenerator), restarted whenever the command's grasp moves.
+#include "quadsag/arm_control/arm_unit.hpp"
+#include "quadsag/arm_control/generators.hpp"
+
+namespace quadsag::arm_control {
+
+class GraspPoseUnit final : public ArmUnit {
+ public:
+  void Start(const ArmContext& ctx) override;
+  void Step(const ArmContext& ctx, bool upper, bool lower, ArmUnitOutput& out) override;
+  int32_t Reached() const override;
+  const GraspPoseGenerator& generator() const { return generator_; }
+
+ private:
+  GraspPoseGenerator generator_;
+  // The grasp the path was planned for; far away = none yet (the next Step plans one).
+  Eigen::Vector3d started_for_ = Eigen::Vector3d::Constant(1e9);
+};
+
+}  // namespace quadsag::arm_control

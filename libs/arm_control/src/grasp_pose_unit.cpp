@@ -1,0 +1,62 @@
+#include "quadsag/arm_control/grasp_pose_unit.hpp"
+
+#include "quadsag/arm_control/torque_laws.hpp"
+
+namespace quadsag::arm_control {
+
+using Cmd = sag_command_t;
+using model::ArmFrame;
+
+void GraspPoseUnit::Start(const ArmContext&) {
+  started_for_.setConstant(1e9);  // restart
+}
+
+void GraspPoseUnit::Step(const ArmContext& ctx, bool, bool, ArmUnitOutput& out) {
+  const ArmControlConfig& k = ctx.config;
+  const ArmTick& t = ctx.tick;
+  const sag_command_t& sag = ctx.sag;
+  const double dt = k.dt;
+  const Eigen::Isometry3d X_WA = t.X_WB * ctx.arm.X_BA();
+  const Eigen::Isometry3d X_W_tool = X_WA * t.kin.pose(ArmFrame::kToolCentre);
+  const Eigen::Vector3d p_W_grasp(sag.grasp.p_W_tcp[0], sag.grasp.p_W_tcp[1], sag.grasp.p_W_tcp[2]);
+  if ((p_W_grasp - started_for_).norm() > k.grasp_restart_distance) {
+    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+    X_WG.translation() = p_W_grasp;
+    X_WG.linear() =
+        ToolRotationFromGrasp(Eigen::Quaterniond(sag.grasp.quat_WG[0], sag.grasp.quat_WG[1],
+                                                 sag.grasp.quat_WG[2], sag.grasp.quat_WG[3])
+                                  .normalized()
+                                  .toRotationMatrix());
+    generator_.Start(X_W_tool,
+                     Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
+                                     sag.grasp.p_W_pregrasp[2]),
+                     X_WG, /*settle_at_pregrasp=*/true);
+    started_for_ = p_W_grasp;
+  }
+  generator_.Settle(X_W_tool, k.pregrasp_position_tolerance, k.pregrasp_orientation_tolerance,
+                    k.pregrasp_max_wait, dt);
+  Eigen::Vector3d v_W_des;
+  const Eigen::Isometry3d X_W_des = generator_.Step(k.grasp_speed, dt, &v_W_des);
+  generator_.UpdateReached(X_W_tool, k.grasp_position_tolerance, k.grasp_orientation_tolerance);
+  // The target is fixed in W; the arm sees it in A through the current base pose.
+  const Eigen::Isometry3d X_AW = X_WA.inverse();
+  Vector6d V_des = Vector6d::Zero();
+  V_des.head<3>() = X_AW.linear() * v_W_des;
+  PoseImpedanceGains g;
+  g.kp_position = k.pose_kp_position;
+  g.kd_position = k.pose_kd_position;
+  g.kp_rotation = k.pose_kp_rotation;
+  g.kd_rotation = k.pose_kd_rotation;
+  g.null_kp = k.null_kp;
+  g.null_kd = k.null_kd;
+  g.pinv_damping = k.pose_pinv_damping;
+  out.tau += PoseImpedanceTorque(t.J_tool, X_AW * X_W_des, t.kin.pose(ArmFrame::kToolCentre), V_des,
+                                 t.q, t.qd, k.home_q, g);
+  out.wrist_target_A = t.p_A_wrist;
+}
+
+int32_t GraspPoseUnit::Reached() const {
+  return generator_.reached() ? int32_t{Cmd::ARM_GRASP_POSE} : 0;
+}
+
+}  // namespace quadsag::arm_control
