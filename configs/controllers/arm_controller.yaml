@@ -81,6 +81,7 @@ pitch_per_metre: 2.0
 max_pitch: 0.3
 pitch_tolerance: 0.08       # rad: the trunk settles within about 0.06 of the command with the arm out
 height_tolerance: 0.025
+default_ee_object_distance: 0.60   # m, BASE_MOVE_FORWARD_DISTANCE when SAG_COMMAND gives none
 
 # ---- gripper
 gripper_open_opening: 0.085
@@ -88,6 +89,8 @@ default_grip_force: 40
 min_grip_force: 20
 max_grip_force: 235
 object_min_opening: 0.005
+grip_stall_force: 1.0       # N: stalled fingers report more than this (held-object detection)
+grasp_width_margin: 0.02    # m beyond the grasp's width for GRIPPER_POSITION
 
 # ---- limits, stale state
 torque_margin: 1.0

@@ -47,7 +47,8 @@ ArmController::ArmController(const model::ArmModel& arm, const ArmControlConfig&
       config_(config),
       look_near_(Cmd::ARM_LOOK_NEAR, config.near_q),
       home_posture_(Cmd::ARM_HOME_POSTURE, config.home_q),
-      visual_servoing_(config.servo) {
+      visual_servoing_(config.servo),
+      gripper_(config) {
   model::ArmKinematics& kin = tick_.kin;
   arm_.ForwardKinematics(config_.home_q, &kin);
   const Eigen::Vector3d p_wrist = kin.pose(ArmFrame::kWrist).translation();
@@ -58,9 +59,6 @@ ArmController::ArmController(const model::ArmModel& arm, const ArmControlConfig&
   R_CEE_ =
       kin.pose(ArmFrame::kCamera).linear().transpose() * kin.pose(ArmFrame::kEndEffector).linear();
   q_last_good_ = config_.home_q;
-  held_options_.min_opening = config_.object_min_opening;
-  held_options_.settle_time = config_.grip_settle_time;
-  held_options_.settle_speed = config_.grip_settle_speed;
 }
 
 bool ArmController::ReadState(const robot_state_t& s) {
@@ -155,8 +153,9 @@ void ArmController::StartUnits(const sag_command_t& sag, int32_t arm_units, int3
     else if (Has(arm_units, u.bit) && side_changed)
       Unit(u.unit).SideChanged(ctx);
   }
-  if (Has(new_base, Cmd::BASE_MAINTAIN_POSE)) maintain_pose_.Start(tick_.X_WB);
-  if (Has(new_base, Cmd::BASE_ROTATE_YAW_PI)) rotate_pi_.Start(tick_.X_WB);
+  const BaseContext base_ctx{config_, arm_, tick_, sag, ee_object_};
+  for (const BaseUnitBit& u : kBaseUnitBits)
+    if (Has(new_base, u.bit)) Unit(u.unit).Start(base_ctx);
   prev_arm_units_ = arm_units;
   prev_base_units_ = base_units;
   prev_side_ = sag.side;
@@ -206,67 +205,39 @@ void ArmController::RunArm(const sag_command_t& sag, int32_t arm_units) {
   if (posture != nullptr) reached_ |= posture->CheckReached(ctx, lower == LowerMode::kHome);
 }
 
+BaseUnit& ArmController::Unit(BaseUnitId id) {
+  switch (id) {
+    case BaseUnitId::kMaintainPose:
+      return maintain_pose_;
+    case BaseUnitId::kRotateYawPi:
+      return rotate_yaw_pi_;
+    case BaseUnitId::kMoveForwardDistance:
+      return move_forward_distance_;
+    case BaseUnitId::kRotateYawAsEe:
+      return rotate_yaw_as_ee_;
+    case BaseUnitId::kMoveForwardGrasp:
+      return move_forward_grasp_;
+    case BaseUnitId::kAdjustPitch:
+      break;
+  }
+  return adjust_pitch_;
+}
+
 void ArmController::RunBase(const sag_command_t& sag, int32_t base_units) {
   const ArmControlConfig& k = config_;
-  base_command_t& b = out_.base;
-  BaseTwist sum;
-  auto add = [&sum](const BaseTwist& t) {
-    sum.v_B += t.v_B;
-    sum.w_B += t.w_B;
-  };
-  auto mark = [this](bool reached, int32_t bit) {
-    if (reached) reached_ |= bit << kBaseShift;
-  };
-  if (Has(base_units, Cmd::BASE_MAINTAIN_POSE)) {
-    add(maintain_pose_.Step(tick_.X_WB, k.maintain_kp, k.max_forward_speed, k.max_yaw_rate,
-                            k.distance_tolerance, k.yaw_tolerance));
-    mark(maintain_pose_.reached(), Cmd::BASE_MAINTAIN_POSE);
-  }
-  if (Has(base_units, Cmd::BASE_ROTATE_YAW_PI)) {
-    add(rotate_pi_.Step(tick_.X_WB, k.yaw_kp, k.max_yaw_rate, k.yaw_tolerance));
-    mark(rotate_pi_.reached(), Cmd::BASE_ROTATE_YAW_PI);
-  }
+  const BaseContext ctx{config_, arm_, tick_, sag, ee_object_};
   const bool needs_object = Has(base_units, Cmd::BASE_MOVE_FORWARD_DISTANCE) ||
                             Has(base_units, Cmd::BASE_ROTATE_YAW_AS_EE);
   if (needs_object && !tick_.p_W_object) ++counters_.stale_detections;
-  if (tick_.p_W_object) {
-    bool reached = false;
-    if (Has(base_units, Cmd::BASE_MOVE_FORWARD_DISTANCE)) {
-      const double set = sag.ee_object_distance > 0 ? sag.ee_object_distance : 0.60;
-      add(MoveForwardDistance(ee_object_.distance, set, k.forward_kp, k.max_forward_speed,
-                              k.max_backward_speed, k.distance_tolerance, &reached));
-      mark(reached, Cmd::BASE_MOVE_FORWARD_DISTANCE);
-    }
-    if (Has(base_units, Cmd::BASE_ROTATE_YAW_AS_EE)) {
-      add(RotateYawAsEe(ee_object_.yaw_error, k.yaw_kp, k.max_yaw_rate, k.yaw_tolerance, &reached));
-      mark(reached, Cmd::BASE_ROTATE_YAW_AS_EE);
-    }
-  }
+  BaseTwist sum;
   GraspStance stance;  // nominal unless BASE_ADJUST_PITCH runs
-  if (sag.has_grasp) {
-    const Eigen::Isometry3d X_AW = (tick_.X_WB * arm_.X_BA()).inverse();
-    const Eigen::Vector3d p_A_pre =
-        X_AW * Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
-                               sag.grasp.p_W_pregrasp[2]);
-    if (Has(base_units, Cmd::BASE_MOVE_FORWARD_GRASP)) {
-      bool reached = false;
-      add(MoveForwardGrasp(p_A_pre, k.min_reach, k.workspace_reach, k.forward_kp,
-                           k.max_forward_speed, k.max_backward_speed, k.distance_tolerance,
-                           k.yaw_kp, k.max_yaw_rate, k.max_grasp_bearing, &reached));
-      mark(reached, Cmd::BASE_MOVE_FORWARD_GRASP);
-    }
-    if (Has(base_units, Cmd::BASE_ADJUST_PITCH)) {
-      // Heights are world z: the driver's world frame has the ground under the robot at z = 0
-      // (DRIVER_CONTRACT.md), so the stance does not depend on the stance it commands.
-      stance = AdjustPitch(sag.grasp.p_W_tcp[2], k.crouch_below, k.crouch_height, k.pitch_per_metre,
-                           k.max_pitch);
-      const bool height_ok =
-          stance.body_height <= 0 ||
-          std::abs(tick_.X_WB.translation().z() - stance.body_height) <= k.height_tolerance;
-      mark(height_ok && std::abs(PitchOf(tick_.X_WB.linear()) - stance.pitch) <= k.pitch_tolerance,
-           Cmd::BASE_ADJUST_PITCH);
-    }
+  BaseUnitOutput bo{sum, stance};
+  for (const BaseUnitBit& u : kBaseUnitBits) {
+    if (!Has(base_units, u.bit)) continue;
+    BaseUnit& unit = Unit(u.unit);
+    if (unit.Ready(ctx) && unit.Step(ctx, bo)) reached_ |= u.bit << kBaseShift;
   }
+  base_command_t& b = out_.base;
   const double v_max = std::max(k.max_forward_speed, k.max_backward_speed);
   for (int i = 0; i < 3; ++i) {
     b.v_B[i] = std::clamp(sum.v_B[i], -v_max, v_max);
@@ -278,35 +249,6 @@ void ArmController::RunBase(const sag_command_t& sag, int32_t base_units) {
   b.body_height = stance.body_height;
   b.roll = 0;
   b.pitch = stance.pitch;
-}
-
-void ArmController::FillGripper(const robot_state_t& state, const sag_command_t& sag) {
-  const ArmControlConfig& k = config_;
-  arm_command_t& c = out_.arm;
-  c.gripper_mode = arm_command_t::GRIPPER_HOLD;
-  c.gripper_opening = std::clamp(state.gripper_opening, 0.0, k.gripper_open_opening);
-  c.gripper_force = 0;
-  switch (sag.gripper_mode) {
-    case arm_command_t::GRIPPER_OPEN:
-      c.gripper_mode = arm_command_t::GRIPPER_OPEN;
-      c.gripper_opening = k.gripper_open_opening;
-      break;
-    case arm_command_t::GRIPPER_CLOSE:
-      c.gripper_mode = arm_command_t::GRIPPER_CLOSE;
-      c.gripper_opening = 0;
-      c.gripper_force = std::clamp(sag.gripper_force > 0 ? sag.gripper_force : k.default_grip_force,
-                                   k.min_grip_force, k.max_grip_force);
-      break;
-    case arm_command_t::GRIPPER_POSITION:
-      // SAG_COMMAND carries no opening: open to the grasp's width plus a margin.
-      c.gripper_mode = arm_command_t::GRIPPER_POSITION;
-      c.gripper_opening = sag.has_grasp
-                              ? std::clamp(sag.grasp.width + 0.02, 0.0, k.gripper_open_opening)
-                              : k.gripper_open_opening;
-      break;
-    default:
-      break;
-  }
 }
 
 void ArmController::FillStatus(const robot_state_t& state, const sag_command_t& sag,
@@ -340,9 +282,8 @@ void ArmController::FillStatus(const robot_state_t& state, const sag_command_t& 
   s.at_left_limit = azimuth >= circle_.left_limit - config_.azimuth_tolerance;
   s.at_right_limit = azimuth <= circle_.right_limit + config_.azimuth_tolerance;
   s.gripper_opening = state.gripper_opening;
-  s.object_in_gripper =
-      held_object_.Update(out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE,
-                          state.gripper_opening, state.gripper_force, config_.dt, held_options_);
+  s.object_in_gripper = gripper_.UpdateHeld(out_.arm.gripper_mode == arm_command_t::GRIPPER_CLOSE,
+                                            state.gripper_opening, state.gripper_force);
 }
 
 void ArmController::MakeHoldCommand(int64_t stamp) {
@@ -429,10 +370,10 @@ const ArmControllerOutput& ArmController::Step(const robot_state_t& state,
   if (ClampTorque(arm_.effort_limits(), config_.torque_margin, &tau_)) ++counters_.torque_clamps;
   for (int i = 0; i < 7; ++i) out_.arm.tau_ff[i] = tau_[i];
   if (has_command) {
-    FillGripper(state, sag);
+    gripper_.Command(state.gripper_opening, sag, &out_.arm);
   } else {
     sag_command_t none{};
-    FillGripper(state, none);
+    gripper_.Command(state.gripper_opening, none, &out_.arm);
   }
   FillStatus(state, sag, arm_units, base_units);
   out_.status.mode = has_command ? arm_status_t::MODE_OK : arm_status_t::MODE_NO_COMMAND;

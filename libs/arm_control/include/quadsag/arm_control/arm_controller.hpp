@@ -24,10 +24,12 @@
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/arm_control/arbiter.hpp"
 #include "quadsag/arm_control/arm_unit.hpp"
+#include "quadsag/arm_control/base_units.hpp"
 #include "quadsag/arm_control/config.hpp"
 #include "quadsag/arm_control/ee_units.hpp"
 #include "quadsag/arm_control/generators.hpp"
 #include "quadsag/arm_control/grasp_pose_unit.hpp"
+#include "quadsag/arm_control/gripper_unit.hpp"
 #include "quadsag/arm_control/held_object.hpp"
 #include "quadsag/arm_control/joint_units.hpp"
 #include "quadsag/arm_control/torque_laws.hpp"
@@ -84,10 +86,10 @@ class ArmController {
   void ReadDetection(const detections_t* latest, int64_t utime);
   ArmContext Context(const sag_command_t& sag, int32_t arm_units) const;
   ArmUnit& Unit(ArmUnitId id);
+  BaseUnit& Unit(BaseUnitId id);
   void StartUnits(const sag_command_t& sag, int32_t arm_units, int32_t base_units);
   void RunArm(const sag_command_t& sag, int32_t arm_units);
   void RunBase(const sag_command_t& sag, int32_t base_units);
-  void FillGripper(const robot_state_t& state, const sag_command_t& sag);
   void FillStatus(const robot_state_t& state, const sag_command_t& sag, int32_t arm_units,
                   int32_t base_units);
   void MakeHoldCommand(int64_t stamp);
@@ -119,6 +121,14 @@ class ArmController {
   EeLookBackUnit ee_look_back_;
   EeHeightRollUnit ee_height_roll_;
   JointHoldUnit joint_hold_;
+  // The base units (BaseUnitId) and the gripper.
+  MaintainPoseUnit maintain_pose_;
+  RotateYawPiUnit rotate_yaw_pi_;
+  MoveForwardDistanceUnit move_forward_distance_;
+  RotateYawAsEeUnit rotate_yaw_as_ee_;
+  MoveForwardGraspUnit move_forward_grasp_;
+  AdjustPitchUnit adjust_pitch_;
+  GripperUnit gripper_;
 
   // Explicit controller state.
   int32_t prev_arm_units_ = -1, prev_base_units_ = -1;
@@ -126,10 +136,6 @@ class ArmController {
   UpperMode upper_mode_ = UpperMode::kJointHold;
   LowerMode lower_mode_ = LowerMode::kJointHold;
   bool has_mode_ = false;
-  MaintainPoseGenerator maintain_pose_;
-  RotateYawPiGenerator rotate_pi_;
-  HeldObjectDetector held_object_;
-  HeldObjectOptions held_options_;  // from the config, once
   bool has_good_state_ = false;
   int64_t last_state_utime_ = 0;
   ArmVector q_last_good_ = ArmVector::Zero();

@@ -117,6 +117,8 @@ struct ArmControlConfig {
   double max_pitch = 0.3;            // rad
   double pitch_tolerance = 0.08;     // rad
   double height_tolerance = 0.025;   // m
+  // m, BASE_MOVE_FORWARD_DISTANCE's set distance when SAG_COMMAND gives none.
+  double default_ee_object_distance = 0.60;
 
   // ---- gripper
   double gripper_open_opening = 0.085;  // m
@@ -125,6 +127,8 @@ struct ArmControlConfig {
   double object_min_opening = 0.005;  // m: closed but wider than this holds something ...
   double grip_settle_time = 0.1;      // s ... once the fingers stopped for this long
   double grip_settle_speed = 0.005;   // m/s: fingers moving less than this on average stopped
+  double grip_stall_force = 1.0;      // N: stalled fingers report more than this
+  double grasp_width_margin = 0.02;   // m beyond the grasp's width for GRIPPER_POSITION
 
   // ---- limits and stale state
   double torque_margin = 1.0;  // fraction of the effort limits tau_ff may use
@@ -203,6 +207,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("pitch_per_metre", &pitch_per_metre, Bounds{0.0, 10.0});
   a->VisitOptional("max_pitch", &max_pitch, Bounds{0.0, 0.6});
   a->VisitOptional("pitch_tolerance", &pitch_tolerance, Bounds{1e-4, 0.5});
+  a->VisitOptional("default_ee_object_distance", &default_ee_object_distance, Bounds{0.0, 5.0});
   a->VisitOptional("gripper_open_opening", &gripper_open_opening, Bounds{0.0, 0.2});
   a->VisitOptional("default_grip_force", &default_grip_force, Bounds{0.0, 1000.0});
   a->VisitOptional("min_grip_force", &min_grip_force, Bounds{0.0, 1000.0});
@@ -210,6 +215,8 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("object_min_opening", &object_min_opening, Bounds{0.0, 0.2});
   a->VisitOptional("grip_settle_time", &grip_settle_time, Bounds{0.0, 5.0});
   a->VisitOptional("grip_settle_speed", &grip_settle_speed, Bounds{1e-5, 1.0});
+  a->VisitOptional("grip_stall_force", &grip_stall_force, Bounds{0.0, 100.0});
+  a->VisitOptional("grasp_width_margin", &grasp_width_margin, Bounds{0.0, 0.1});
   a->VisitOptional("torque_margin", &torque_margin, Bounds{0.1, 1.0});
   a->VisitOptional("hold_kp", &hold_kp, Bounds{0.0, 1e3});
   a->VisitOptional("hold_kd", &hold_kd, Bounds{0.0, 1e2});
