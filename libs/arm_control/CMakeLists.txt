@@ -7,6 +7,8 @@ quadsag_add_library(arm_control
 quadsag_add_test(arm_control_test
   SOURCES test/generators_test.cpp test/torque_laws_test.cpp test/arm_controller_test.cpp
           test/grasp_reach_test.cpp test/held_object_test.cpp test/arbiter_test.cpp
+          test/joint_units_test.cpp test/wrist_units_test.cpp test/ee_units_test.cpp
+          test/grasp_pose_unit_test.cpp test/base_units_test.cpp test/gripper_unit_test.cpp
   DEPS quadsag::arm_control LABELS unit)
 quadsag_add_benchmark(arm_control_benchmark SOURCES benchmark/arm_controller_benchmark.cpp
   DEPS quadsag::arm_control)
