@@ -4,6 +4,7 @@
 
 # ---- timing, robot clock
 detection_timeout: 0.3      # s: older DETECTIONS stop the servoing term and the base units
+detection_future_tolerance: 0.001   # s a detection may be ahead (more: a reset clock, unused)
 sag_command_timeout: 0.5    # s: older SAG_COMMAND -> hold the arm, stand (MODE_NO_COMMAND)
 dt: 0.001                   # s, controller period
 

@@ -1,6 +1,6 @@
 # Reference generators and torque controllers of the decoupled arm, and the base references.
 quadsag_add_library(arm_control
-  SOURCES src/arm_controller.cpp src/base_units.cpp src/config.cpp src/ee_units.cpp
+  SOURCES src/arm_controller.cpp src/arm_tick.cpp src/base_units.cpp src/config.cpp src/ee_units.cpp
           src/generators.cpp src/grasp_pose_unit.cpp src/grasp_reach.cpp src/gripper_unit.cpp
           src/joint_units.cpp src/torque_laws.cpp src/wrist_units.cpp
   PUBLIC_DEPS quadsag::servoing quadsag::model quadsag::config quadsag::lcmtypes Eigen3::Eigen)

@@ -14,33 +14,7 @@ bool Has(int32_t units, int32_t bit) {
   return (units & bit) != 0;
 }
 
-template <int N>
-bool Finite(const double (&a)[N]) {
-  for (double v : a)
-    if (!std::isfinite(v)) return false;
-  return true;
-}
-
-bool StateFinite(const robot_state_t& s) {
-  return Finite(s.arm_q) && Finite(s.arm_qd) && Finite(s.p_WB) && Finite(s.quat_WB) &&
-         Finite(s.v_WB_W) && Finite(s.w_WB_B) && std::isfinite(s.gripper_opening) &&
-         std::abs(Eigen::Vector4d(s.quat_WB[0], s.quat_WB[1], s.quat_WB[2], s.quat_WB[3]).norm() -
-                  1.0) < 1e-3;
-}
-
 }  // namespace
-
-servoing::IbvsOptions ServoConfig::Options() const {
-  servoing::IbvsOptions o;
-  o.gain = gain;
-  o.pinv_damping = pinv_damping;
-  o.max_joint_rate = max_joint_rate;
-  o.max_target_lead = max_target_lead;
-  o.default_depth = default_depth;
-  o.mapping = feature_space_mapping ? servoing::JointMapping::kFeatureSpace
-                                    : servoing::JointMapping::kTwistSpace;
-  return o;
-}
 
 ArmController::ArmController(const model::ArmModel& arm, const ArmControlConfig& config)
     : arm_(arm),
@@ -59,52 +33,6 @@ ArmController::ArmController(const model::ArmModel& arm, const ArmControlConfig&
   R_CEE_ =
       kin.pose(ArmFrame::kCamera).linear().transpose() * kin.pose(ArmFrame::kEndEffector).linear();
   q_last_good_ = config_.home_q;
-}
-
-bool ArmController::ReadState(const robot_state_t& s) {
-  if (!StateFinite(s)) return false;
-  for (int i = 0; i < 7; ++i) {
-    tick_.q[i] = s.arm_q[i];
-    tick_.qd[i] = s.arm_qd[i];
-  }
-  const Eigen::Quaterniond quat_WB(s.quat_WB[0], s.quat_WB[1], s.quat_WB[2], s.quat_WB[3]);
-  tick_.X_WB = Eigen::Isometry3d::Identity();
-  tick_.X_WB.linear() = quat_WB.normalized().toRotationMatrix();
-  tick_.X_WB.translation() = Eigen::Vector3d(s.p_WB[0], s.p_WB[1], s.p_WB[2]);
-  tick_.v_WB_W = Eigen::Vector3d(s.v_WB_W[0], s.v_WB_W[1], s.v_WB_W[2]);
-  tick_.w_WB_B = Eigen::Vector3d(s.w_WB_B[0], s.w_WB_B[1], s.w_WB_B[2]);
-  // Gravity in A through the trunk's attitude: a pitched base is compensated correctly.
-  const Eigen::Matrix3d R_WA = tick_.X_WB.linear() * arm_.X_BA().linear();
-  arm_.set_gravity_A(R_WA.transpose() * Eigen::Vector3d(0, 0, -9.81));
-  arm_.ForwardKinematics(tick_.q, &tick_.kin);
-  arm_.Jacobian(tick_.kin, ArmFrame::kEndEffector, &tick_.J_ee);
-  arm_.Jacobian(tick_.kin, ArmFrame::kCamera, &tick_.J_cam);
-  arm_.Jacobian(tick_.kin, ArmFrame::kToolCentre, &tick_.J_tool);
-  tick_.p_A_wrist = tick_.kin.pose(ArmFrame::kWrist).translation();
-  return true;
-}
-
-void ArmController::ReadDetection(const detections_t* d, int64_t utime) {
-  tick_.target_visible = false;
-  tick_.p_W_object.reset();
-  if (d == nullptr || !d->has_target || d->frames_since_seen != 0) return;
-  const int64_t age_us = utime - d->utime;
-  // A detection from the future (a reset clock) is as unusable as an old one.
-  if (age_us < -1000 || age_us > static_cast<int64_t>(config_.detection_timeout * 1e6)) return;
-  if (!std::isfinite(d->target_center_norm[0]) || !std::isfinite(d->target_center_norm[1])) return;
-  tick_.target_visible = true;
-  tick_.feature_x = d->target_center_norm[0];
-  tick_.feature_y = d->target_center_norm[1];
-  tick_.feature_depth = d->target_3d_valid ? d->target_depth : 0.0;
-  if (d->target_index >= 0 && d->target_index < static_cast<int>(d->detections.size())) {
-    const detection_t& det = d->detections[static_cast<std::size_t>(d->target_index)];
-    image_error_px_ = Eigen::Vector2d(det.center_px[0] - 0.5 * d->image_width,
-                                      det.center_px[1] - 0.5 * d->image_height);
-  }
-  if (d->target_3d_valid) {
-    const Eigen::Vector3d p(d->p_W_target[0], d->p_W_target[1], d->p_W_target[2]);
-    if (p.allFinite()) tick_.p_W_object = p;
-  }
 }
 
 ArmContext ArmController::Context(const sag_command_t& sag, int32_t arm_units) const {
@@ -270,8 +198,8 @@ void ArmController::FillStatus(const robot_state_t& state, const sag_command_t& 
   s.quat_B_ee[2] = quat_BEE.y();
   s.quat_B_ee[3] = quat_BEE.z();
   s.target_visible = tick_.target_visible;
-  s.image_error_px[0] = image_error_px_[0];
-  s.image_error_px[1] = image_error_px_[1];
+  s.image_error_px[0] = tick_.image_error_px[0];
+  s.image_error_px[1] = tick_.image_error_px[1];
   s.image_error_norm = image_error_norm_;
   s.ee_object_distance = ee_object_.distance;
   s.yaw_error = ee_object_.yaw_error;
@@ -319,25 +247,25 @@ bool ArmController::OutputFinite() const {
   const arm_command_t& c = out_.arm;
   const base_command_t& b = out_.base;
   const arm_status_t& s = out_.status;
-  return Finite(c.tau_ff) && Finite(c.q_des) && Finite(c.qd_des) && Finite(c.kp) && Finite(c.kd) &&
-         std::isfinite(c.gripper_opening) && std::isfinite(c.gripper_force) && Finite(b.v_B) &&
-         Finite(b.w_B) && std::isfinite(b.pitch) && Finite(s.p_B_wrist) && Finite(s.p_B_ee) &&
-         Finite(s.quat_B_ee) && Finite(s.p_W_ee) && Finite(s.image_error_px) &&
-         std::isfinite(s.image_error_norm) && std::isfinite(s.ee_object_distance) &&
-         std::isfinite(s.yaw_error);
+  return AllFinite(c.tau_ff) && AllFinite(c.q_des) && AllFinite(c.qd_des) && AllFinite(c.kp) &&
+         AllFinite(c.kd) && std::isfinite(c.gripper_opening) && std::isfinite(c.gripper_force) &&
+         AllFinite(b.v_B) && AllFinite(b.w_B) && std::isfinite(b.pitch) && AllFinite(s.p_B_wrist) &&
+         AllFinite(s.p_B_ee) && AllFinite(s.quat_B_ee) && AllFinite(s.p_W_ee) &&
+         AllFinite(s.image_error_px) && std::isfinite(s.image_error_norm) &&
+         std::isfinite(s.ee_object_distance) && std::isfinite(s.yaw_error);
 }
 
 const ArmControllerOutput& ArmController::Step(const robot_state_t& state,
                                                const detections_t* latest, const sag_command_t& sag,
                                                int64_t utime) {
   ++counters_.ticks;
-  if (!ReadState(state)) {
+  if (!ReadArmTick(state, &arm_, &tick_)) {
     ++counters_.bad_states;
     MakeHoldCommand(state.utime);
     return out_;
   }
   last_state_utime_ = state.utime;
-  ReadDetection(latest, utime);
+  ReadDetection(latest, utime, config_, &tick_);
   if (tick_.p_W_object) {
     const Eigen::Vector3d p_B_object = tick_.X_WB.inverse() * *tick_.p_W_object;
     ee_object_ =

@@ -2,6 +2,18 @@
 
 namespace quadsag::arm_control {
 
+servoing::IbvsOptions ServoConfig::Options() const {
+  servoing::IbvsOptions o;
+  o.gain = gain;
+  o.pinv_damping = pinv_damping;
+  o.max_joint_rate = max_joint_rate;
+  o.max_target_lead = max_target_lead;
+  o.default_depth = default_depth;
+  o.mapping = feature_space_mapping ? servoing::JointMapping::kFeatureSpace
+                                    : servoing::JointMapping::kTwistSpace;
+  return o;
+}
+
 bool ArmControlConfig::IsValid(std::string* error) const {
   if (wrist_right_limit >= wrist_left_limit) {
     *error = "wrist_right_limit must be below wrist_left_limit";

@@ -5,12 +5,22 @@
 // All state is explicit in the object and every buffer is preallocated: Step() does not touch
 // the heap.
 //
+// Structure. The controller is a thin orchestrator over units, one class per SAG_COMMAND mode:
+//   ReadArmTick/ReadDetection (arm_tick.hpp)   what the tick measured
+//   StartUnits                                 each unit's Start() on its bit's rising edge
+//   arbiter (arbiter.hpp)                      a priority table gives each joint group an owner
+//   the owners' Step() (wrist_units, ee_units, joint_units, grasp_pose_unit)
+//   the base units (base_units.hpp)            their twists summed in table order, the stance
+//   the gripper (gripper_unit.hpp)             command and held-object detection
+//   clamp, status, finite check.
+//
 // Joint groups. Joints 1-4 are owned by, in priority order: ARM_GRASP_POSE (pose impedance on
 // all joints), a wrist unit (ARM_WRIST_ADJUST_HEIGHT > ARM_WRIST_POSITION > ARM_WRIST_CIRCLE:
-// Cartesian impedance of the wrist on joints 1, 2, 4, joint 3 held by joint PD), ARM_HOME_POSTURE
-// (joint PD), an end-effector unit alone (the wrist is held where it was by the same wrist
-// impedance: the decoupled servoing experiment), else a joint hold. Joints 5-7: ARM_GRASP_POSE,
-// an end-effector unit (ARM_VISUAL_SERVOING > ARM_EE_LOOK_BACK > ARM_EE_HEIGHT_ROLL), home, hold.
+// Cartesian impedance of the wrist on joints 1, 2, 4, joint 3 held by joint PD), ARM_LOOK_NEAR >
+// ARM_HOME_POSTURE (joint PD), an end-effector unit alone (the wrist is held where it was by the
+// same wrist impedance: the decoupled servoing experiment), else a joint hold. Joints 5-7:
+// ARM_GRASP_POSE, an end-effector unit (ARM_VISUAL_SERVOING > ARM_EE_LOOK_BACK >
+// ARM_EE_HEIGHT_ROLL), near/home, hold.
 //
 // The command: tau_ff = h(q, qd) + the Cartesian impedance torques (clamped to the effort
 // limits). Joint-space PD units (home posture, holds, the servoing targets of joints 5-7, joint
@@ -23,6 +33,7 @@
 
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/arm_control/arbiter.hpp"
+#include "quadsag/arm_control/arm_tick.hpp"
 #include "quadsag/arm_control/arm_unit.hpp"
 #include "quadsag/arm_control/base_units.hpp"
 #include "quadsag/arm_control/config.hpp"
@@ -82,8 +93,6 @@ class ArmController {
   const servoing::WristServo& servo() const { return visual_servoing_.servo(); }
 
  private:
-  bool ReadState(const robot_state_t& state);
-  void ReadDetection(const detections_t* latest, int64_t utime);
   ArmContext Context(const sag_command_t& sag, int32_t arm_units) const;
   ArmUnit& Unit(ArmUnitId id);
   BaseUnit& Unit(BaseUnitId id);
@@ -103,7 +112,6 @@ class ArmController {
   // Per-tick workspace.
   ArmTick tick_;
   ArmVector tau_ = ArmVector::Zero();
-  Eigen::Vector2d image_error_px_ = Eigen::Vector2d::Zero();
   double image_error_norm_ = 0;
   EeObjectGeometry ee_object_;
   int32_t reached_ = 0;

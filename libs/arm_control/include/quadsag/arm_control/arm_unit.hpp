@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "quadsag/arm_command_t.hpp"
+#include "quadsag/arm_control/arm_tick.hpp"
 #include "quadsag/arm_control/config.hpp"
 #include "quadsag/arm_control/generators.hpp"
 #include "quadsag/model/arm_model.hpp"
@@ -22,21 +23,6 @@ namespace quadsag::arm_control {
 
 enum class JointGroup : uint8_t { kUpper = 0, kLower = 1 };  // joints 1-4, joints 5-7
 inline constexpr int kJointGroups = 2;
-
-// What one ROBOT_STATE tick measured (the controller's workspace, filled before the units run).
-struct ArmTick {
-  ArmVector q = ArmVector::Zero(), qd = ArmVector::Zero();
-  model::ArmKinematics kin;
-  model::ArmJacobian J_ee = model::ArmJacobian::Zero(), J_cam = model::ArmJacobian::Zero(),
-                     J_tool = model::ArmJacobian::Zero();
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero(), w_WB_B = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_A_wrist = Eigen::Vector3d::Zero();
-  // The latest usable detection.
-  std::optional<Eigen::Vector3d> p_W_object;
-  bool target_visible = false;
-  double feature_x = 0, feature_y = 0, feature_depth = 0;
-};
 
 // Everything a unit reads in one tick.
 struct ArmContext {

@@ -39,9 +39,10 @@ struct ServoConfig {
 
 struct ArmControlConfig {
   // ---- timing (robot clock)
-  double detection_timeout = 0.3;    // s: older detections stop the servoing and base units
-  double sag_command_timeout = 0.5;  // s: older SAG_COMMAND -> hold (MODE_NO_COMMAND)
-  double dt = 0.001;                 // s, controller period (integration of targets)
+  double detection_timeout = 0.3;  // s: older detections stop the servoing and base units
+  double detection_future_tolerance = 0.001;  // s a detection may be ahead of the robot clock
+  double sag_command_timeout = 0.5;           // s: older SAG_COMMAND -> hold (MODE_NO_COMMAND)
+  double dt = 0.001;                          // s, controller period (integration of targets)
 
   // ---- postures and joint PD (all joints)
   // Search posture for ARM_HOME_POSTURE: the vendor home with joint 6 bent so the camera looks
@@ -148,6 +149,7 @@ template <class A>
 void ArmControlConfig::Serialize(A* a) {
   using config::Bounds;
   a->VisitOptional("detection_timeout", &detection_timeout, Bounds{0.001, 10.0});
+  a->VisitOptional("detection_future_tolerance", &detection_future_tolerance, Bounds{0.0, 1.0});
   a->VisitOptional("sag_command_timeout", &sag_command_timeout, Bounds{0.001, 60.0});
   a->VisitOptional("dt", &dt, Bounds{1e-4, 0.01});
   a->VisitOptional("home_q", &home_q, Bounds{-7.0, 7.0});
