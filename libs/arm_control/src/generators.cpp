@@ -172,7 +172,7 @@ Eigen::Isometry3d GraspPoseGenerator::Step(double speed, double dt, Eigen::Vecto
   const Eigen::Vector3d a = first_leg ? start_.translation() : pregrasp_;
   const Eigen::Vector3d b = first_leg ? pregrasp_ : grasp_.translation();
   const double length = (b - a).norm();
-  const double leg_speed = first_leg ? speed : 0.5 * speed;  // slower for the last bit
+  const double leg_speed = first_leg ? speed : final_speed_fraction_ * speed;  // slower last bit
   if (!waiting_ && s_ < 2.0) {
     s_ = length < 1e-6 ? std::floor(s_) + 1.0 : s_ + leg_speed * dt / length;
     if (first_leg && s_ >= 1.0 && settle_) {
@@ -187,7 +187,7 @@ Eigen::Isometry3d GraspPoseGenerator::Step(double speed, double dt, Eigen::Vecto
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = a2 + u * (b2 - a2);
   const Eigen::Quaterniond q0(start_.linear()), q1(grasp_.linear());
-  X.linear() = q0.slerp(std::min(s_ / 0.7, 1.0), q1).toRotationMatrix();
+  X.linear() = q0.slerp(std::min(s_ / turn_until_, 1.0), q1).toRotationMatrix();
   if (v_W_des != nullptr) {
     const double l2 = (b2 - a2).norm();
     *v_W_des = (waiting_ || s_ >= 2.0 || l2 < 1e-6) ? Eigen::Vector3d::Zero()

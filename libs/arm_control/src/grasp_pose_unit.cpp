@@ -27,6 +27,7 @@ void GraspPoseUnit::Step(const ArmContext& ctx, bool, bool, ArmUnitOutput& out) 
                                                  sag.grasp.quat_WG[2], sag.grasp.quat_WG[3])
                                   .normalized()
                                   .toRotationMatrix());
+    generator_.SetPathShape(k.grasp_turn_until, k.grasp_final_speed_fraction);
     generator_.Start(X_W_tool,
                      Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
                                      sag.grasp.p_W_pregrasp[2]),

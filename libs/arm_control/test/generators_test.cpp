@@ -170,6 +170,26 @@ TEST(GraspPoseGenerator, StraightLineToThePreGraspThenTheGrasp) {
   EXPECT_TRUE(g.reached());
 }
 
+// The path's shape from the config: the hand turned halfway to the pre-grasp, the final
+// approach at full speed.
+TEST(GraspPoseGenerator, PathShapeSetsTheTurnAndTheFinalSpeed) {
+  GraspPoseGenerator g;
+  Isometry3d grasp = Isometry3d::Identity();
+  grasp.translation() = Vector3d(0.2, 0, 0);
+  grasp.linear() = Eigen::AngleAxisd(0.4, Vector3d::UnitZ()).toRotationMatrix();
+  g.SetPathShape(0.5, 1.0);
+  g.Start(Isometry3d::Identity(), Vector3d(0.1, 0, 0), grasp);
+  Vector3d v;
+  Isometry3d X;
+  for (int k = 0; k < 5; ++k) X = g.Step(0.1, 0.1, &v);
+  EXPECT_NEAR(X.translation().x(), 0.05, 1e-9);
+  EXPECT_NEAR(OrientationError(grasp.linear(), X.linear()).norm(), 0.0, 1e-9);
+  for (int k = 0; k < 5; ++k) X = g.Step(0.1, 0.1, &v);
+  ASSERT_TRUE(g.at_pregrasp());
+  X = g.Step(0.1, 0.1, &v);
+  EXPECT_NEAR(X.translation().x(), 0.11, 1e-9);  // full speed on the last leg
+}
+
 TEST(GraspPoseGenerator, WithSettlingTheFinalApproachWaitsForTheToolAtThePreGrasp) {
   GraspPoseGenerator g;
   Isometry3d grasp = Isometry3d::Identity();

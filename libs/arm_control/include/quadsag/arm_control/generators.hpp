@@ -123,13 +123,19 @@ bool PostureReached(const Eigen::Matrix<double, 7, 1>& q, const Eigen::Matrix<do
 
 // ARM_GRASP_POSE: tool-centre trajectory in W, a straight line from the start to the pre-grasp
 // (orientation slerped to the grasp's over the first 70 % of it, so the hand arrives turned),
-// then to the grasp at half speed. With settling on, the final approach waits at the pre-grasp
-// until the tool is there (Settle()): an impedance-tracked tool lags its reference, and
-// starting the approach from behind cuts the corner into the object.
+// then to the grasp at half speed (both fractions: SetPathShape). With settling on, the final
+// approach waits at the pre-grasp until the tool is there (Settle()): an impedance-tracked tool
+// lags its reference, and starting the approach from behind cuts the corner into the object.
 class GraspPoseGenerator {
  public:
   void Start(const Eigen::Isometry3d& X_W_start, const Eigen::Vector3d& p_W_pregrasp,
              const Eigen::Isometry3d& X_W_grasp, bool settle_at_pregrasp = false);
+  // turn_until: fraction of the way to the pre-grasp by which the hand has turned;
+  // final_speed_fraction: speed of the final approach relative to the first leg's.
+  void SetPathShape(double turn_until, double final_speed_fraction) {
+    turn_until_ = turn_until;
+    final_speed_fraction_ = final_speed_fraction;
+  }
   // Advances along the path (speed m/s) and returns the desired tool-centre pose in W and its
   // linear velocity.
   Eigen::Isometry3d Step(double speed, double dt, Eigen::Vector3d* v_W_des);
@@ -149,6 +155,8 @@ class GraspPoseGenerator {
   Eigen::Isometry3d grasp_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d pregrasp_ = Eigen::Vector3d::Zero();
   double s_ = 0;  // 0..1 start -> pre-grasp, 1..2 pre-grasp -> grasp
+  double turn_until_ = 0.7;
+  double final_speed_fraction_ = 0.5;
   bool settle_ = false;
   bool waiting_ = false;
   double waited_ = 0;
