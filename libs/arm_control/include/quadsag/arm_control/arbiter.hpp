@@ -27,7 +27,6 @@ enum class ArmUnitId : uint8_t {
   kEeHeightRoll,
   kJointHold,
 };
-inline constexpr int kArmUnitCount = 11;
 
 // The control law of a group, coarser than the owner (reported, and a change restarts holds).
 enum class UpperMode { kJointHold, kHome, kWristImpedance, kWristHold, kPose };

@@ -4,7 +4,8 @@
 //   Start():   the unit's command bit went on (the generator restarts from the current state).
 //   Acquire(): the unit took over a joint group (holds and the servo start from here).
 //   Step():    one tick as the group's owner: adds torques to tau / sets the driver joint PD.
-//   Reached(): the unit's completion bit after Step(), 0 while running.
+//   Reached(): the unit's completion bit after Step(), 0 while running (the postures report
+//              theirs whether they own a group or not: PostureUnit::CheckReached).
 // Units hold only their own state; what the tick measured comes in ArmContext, the command they
 // write in ArmUnitOutput. No allocation.
 #include <Eigen/Core>
@@ -22,7 +23,6 @@
 namespace quadsag::arm_control {
 
 enum class JointGroup : uint8_t { kUpper = 0, kLower = 1 };  // joints 1-4, joints 5-7
-inline constexpr int kJointGroups = 2;
 
 // Everything a unit reads in one tick.
 struct ArmContext {
@@ -54,10 +54,6 @@ inline void SetJointPd(const ArmContext& ctx, ArmUnitOutput& out, int i, double 
   } else {
     out.tau[i] += kp * (q_des - ctx.tick.q[i]) + kd * (qd_des - ctx.tick.qd[i]);
   }
-}
-
-inline bool HasUnit(int32_t units, int32_t bit) {
-  return (units & bit) != 0;
 }
 
 class ArmUnit {
