@@ -4,6 +4,7 @@
 
 # ---- timing, robot clock
 detection_timeout: 0.3      # s: older DETECTIONS stop the servoing term and the base units
+detection_future_tolerance: 0.001   # s a detection may be ahead (more: a reset clock, unused)
 sag_command_timeout: 0.5    # s: older SAG_COMMAND -> hold the arm, stand (MODE_NO_COMMAND)
 dt: 0.001                   # s, controller period
 
@@ -50,7 +51,10 @@ pose_kp_rotation: 25
 pose_kd_rotation: 2.0
 null_kp: 4
 null_kd: 1.0
+pose_pinv_damping: 0.02     # damping of the tool Jacobian's pseudo-inverse
 grasp_speed: 0.08
+grasp_turn_until: 0.7             # the hand has turned to the grasp 70 % of the way to the pre-grasp
+grasp_final_speed_fraction: 0.5   # pre-grasp -> grasp at this fraction of grasp_speed
 grasp_position_tolerance: 0.015
 grasp_orientation_tolerance: 0.08
 # The final approach starts once the tool is at the pre-grasp (or after the wait): a lagging
@@ -58,6 +62,7 @@ grasp_orientation_tolerance: 0.08
 pregrasp_position_tolerance: 0.012
 pregrasp_orientation_tolerance: 0.10
 pregrasp_max_wait: 2.0
+grasp_restart_distance: 1.0e-6   # m: a command grasp that moved more restarts the path
 
 # ---- base reference generators
 maintain_kp: 1.0
@@ -79,6 +84,7 @@ pitch_per_metre: 2.0
 max_pitch: 0.3
 pitch_tolerance: 0.08       # rad: the trunk settles within about 0.06 of the command with the arm out
 height_tolerance: 0.025
+default_ee_object_distance: 0.60   # m, BASE_MOVE_FORWARD_DISTANCE when SAG_COMMAND gives none
 
 # ---- gripper
 gripper_open_opening: 0.085
@@ -86,6 +92,8 @@ default_grip_force: 40
 min_grip_force: 20
 max_grip_force: 235
 object_min_opening: 0.005
+grip_stall_force: 1.0       # N: stalled fingers report more than this (held-object detection)
+grasp_width_margin: 0.02    # m beyond the grasp's width for GRIPPER_POSITION
 
 # ---- limits, stale state
 torque_margin: 1.0

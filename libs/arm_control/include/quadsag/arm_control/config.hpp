@@ -39,9 +39,10 @@ struct ServoConfig {
 
 struct ArmControlConfig {
   // ---- timing (robot clock)
-  double detection_timeout = 0.3;    // s: older detections stop the servoing and base units
-  double sag_command_timeout = 0.5;  // s: older SAG_COMMAND -> hold (MODE_NO_COMMAND)
-  double dt = 0.001;                 // s, controller period (integration of targets)
+  double detection_timeout = 0.3;  // s: older detections stop the servoing and base units
+  double detection_future_tolerance = 0.001;  // s a detection may be ahead of the robot clock
+  double sag_command_timeout = 0.5;           // s: older SAG_COMMAND -> hold (MODE_NO_COMMAND)
+  double dt = 0.001;                          // s, controller period (integration of targets)
 
   // ---- postures and joint PD (all joints)
   // Search posture for ARM_HOME_POSTURE: the vendor home with joint 6 bent so the camera looks
@@ -87,7 +88,10 @@ struct ArmControlConfig {
   double pose_kp_position = 600, pose_kd_position = 50;  // N/m, N s/m
   double pose_kp_rotation = 25, pose_kd_rotation = 2.0;  // N m/rad, N m s/rad
   double null_kp = 4, null_kd = 1.0;  // posture in the null space (towards home_q)
+  double pose_pinv_damping = 0.02;    // damping of the tool Jacobian's pseudo-inverse
   double grasp_speed = 0.08;          // m/s along the approach line
+  double grasp_turn_until = 0.7;      // fraction of the way to the pre-grasp the hand turns over
+  double grasp_final_speed_fraction = 0.5;  // of grasp_speed, pre-grasp -> grasp
   double grasp_position_tolerance = 0.015;
   double grasp_orientation_tolerance = 0.08;
   // The final approach starts once the tool is this close to the pre-grasp pose (or after
@@ -95,6 +99,8 @@ struct ArmControlConfig {
   double pregrasp_position_tolerance = 0.012;    // m
   double pregrasp_orientation_tolerance = 0.10;  // rad
   double pregrasp_max_wait = 2.0;                // s
+  // m: a command grasp that moved more than this restarts the path from the tool's pose.
+  double grasp_restart_distance = 1e-6;
 
   // ---- base reference generators
   double maintain_kp = 1.0;          // 1/s, position and yaw hold
@@ -114,6 +120,8 @@ struct ArmControlConfig {
   double max_pitch = 0.3;            // rad
   double pitch_tolerance = 0.08;     // rad
   double height_tolerance = 0.025;   // m
+  // m, BASE_MOVE_FORWARD_DISTANCE's set distance when SAG_COMMAND gives none.
+  double default_ee_object_distance = 0.60;
 
   // ---- gripper
   double gripper_open_opening = 0.085;  // m
@@ -122,6 +130,8 @@ struct ArmControlConfig {
   double object_min_opening = 0.005;  // m: closed but wider than this holds something ...
   double grip_settle_time = 0.1;      // s ... once the fingers stopped for this long
   double grip_settle_speed = 0.005;   // m/s: fingers moving less than this on average stopped
+  double grip_stall_force = 1.0;      // N: stalled fingers report more than this
+  double grasp_width_margin = 0.02;   // m beyond the grasp's width for GRIPPER_POSITION
 
   // ---- limits and stale state
   double torque_margin = 1.0;  // fraction of the effort limits tau_ff may use
@@ -141,6 +151,7 @@ template <class A>
 void ArmControlConfig::Serialize(A* a) {
   using config::Bounds;
   a->VisitOptional("detection_timeout", &detection_timeout, Bounds{0.001, 10.0});
+  a->VisitOptional("detection_future_tolerance", &detection_future_tolerance, Bounds{0.0, 1.0});
   a->VisitOptional("sag_command_timeout", &sag_command_timeout, Bounds{0.001, 60.0});
   a->VisitOptional("dt", &dt, Bounds{1e-4, 0.01});
   a->VisitOptional("home_q", &home_q, Bounds{-7.0, 7.0});
@@ -174,13 +185,17 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("pose_kd_rotation", &pose_kd_rotation, Bounds{0.0, 1e2});
   a->VisitOptional("null_kp", &null_kp, Bounds{0.0, 1e3});
   a->VisitOptional("null_kd", &null_kd, Bounds{0.0, 1e2});
+  a->VisitOptional("pose_pinv_damping", &pose_pinv_damping, Bounds{0.0, 1.0});
   a->VisitOptional("grasp_speed", &grasp_speed, Bounds{1e-3, 1.0});
+  a->VisitOptional("grasp_turn_until", &grasp_turn_until, Bounds{0.01, 1.0});
+  a->VisitOptional("grasp_final_speed_fraction", &grasp_final_speed_fraction, Bounds{0.01, 1.0});
   a->VisitOptional("grasp_position_tolerance", &grasp_position_tolerance, Bounds{1e-4, 0.2});
   a->VisitOptional("grasp_orientation_tolerance", &grasp_orientation_tolerance, Bounds{1e-4, 1.0});
   a->VisitOptional("pregrasp_position_tolerance", &pregrasp_position_tolerance, Bounds{1e-4, 0.2});
   a->VisitOptional("pregrasp_orientation_tolerance", &pregrasp_orientation_tolerance,
                    Bounds{1e-4, 1.0});
   a->VisitOptional("pregrasp_max_wait", &pregrasp_max_wait, Bounds{0.0, 30.0});
+  a->VisitOptional("grasp_restart_distance", &grasp_restart_distance, Bounds{0.0, 0.1});
   a->VisitOptional("maintain_kp", &maintain_kp, Bounds{0.0, 20.0});
   a->VisitOptional("yaw_kp", &yaw_kp, Bounds{0.0, 20.0});
   a->VisitOptional("max_yaw_rate", &max_yaw_rate, Bounds{0.0, 3.0});
@@ -198,6 +213,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("pitch_per_metre", &pitch_per_metre, Bounds{0.0, 10.0});
   a->VisitOptional("max_pitch", &max_pitch, Bounds{0.0, 0.6});
   a->VisitOptional("pitch_tolerance", &pitch_tolerance, Bounds{1e-4, 0.5});
+  a->VisitOptional("default_ee_object_distance", &default_ee_object_distance, Bounds{0.0, 5.0});
   a->VisitOptional("gripper_open_opening", &gripper_open_opening, Bounds{0.0, 0.2});
   a->VisitOptional("default_grip_force", &default_grip_force, Bounds{0.0, 1000.0});
   a->VisitOptional("min_grip_force", &min_grip_force, Bounds{0.0, 1000.0});
@@ -205,6 +221,8 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("object_min_opening", &object_min_opening, Bounds{0.0, 0.2});
   a->VisitOptional("grip_settle_time", &grip_settle_time, Bounds{0.0, 5.0});
   a->VisitOptional("grip_settle_speed", &grip_settle_speed, Bounds{1e-5, 1.0});
+  a->VisitOptional("grip_stall_force", &grip_stall_force, Bounds{0.0, 100.0});
+  a->VisitOptional("grasp_width_margin", &grasp_width_margin, Bounds{0.0, 0.1});
   a->VisitOptional("torque_margin", &torque_margin, Bounds{0.1, 1.0});
   a->VisitOptional("hold_kp", &hold_kp, Bounds{0.0, 1e3});
   a->VisitOptional("hold_kd", &hold_kd, Bounds{0.0, 1e2});
