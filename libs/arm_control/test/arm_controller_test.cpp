@@ -8,6 +8,7 @@
 #include <limits>
 #include <new>
 
+#include "arm_fixture.hpp"
 #include "quadsag/model/description.hpp"
 #include "quadsag/testing/allocation_counter.hpp"
 
@@ -20,18 +21,11 @@ using Cmd = sag_command_t;
 using Eigen::Vector3d;
 using model::ArmFrame;
 
-class ArmControllerTest : public ::testing::Test {
+class ArmControllerTest : public testing::ArmFixture {
  protected:
   void SetUp() override {
-    std::string error;
-    ASSERT_TRUE(
-        model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &desc_, &error))
-        << error;
-    arm_ = std::make_unique<model::ArmModel>(desc_);
-    std::string cfg_error;
-    ASSERT_TRUE(LoadArmControlConfig(QUADSAG_SOURCE_DIR "/configs/controllers/arm_controller.yaml",
-                                     &config_, &cfg_error))
-        << cfg_error;
+    ArmFixture::SetUp();
+    if (HasFatalFailure()) return;
     controller_ = std::make_unique<ArmController>(*arm_, config_);
     SetArm(config_.home_q);
     state_.quat_WB[0] = 1;
@@ -89,9 +83,6 @@ class ArmControllerTest : public ::testing::Test {
     return d;
   }
 
-  model::RobotDescription desc_;
-  std::unique_ptr<model::ArmModel> arm_;
-  ArmControlConfig config_;
   std::unique_ptr<ArmController> controller_;
   robot_state_t state_{};
 };

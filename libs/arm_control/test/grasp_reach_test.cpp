@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "arm_fixture.hpp"
 #include "quadsag/arm_control/generators.hpp"
 #include "quadsag/model/description.hpp"
 
@@ -13,20 +14,8 @@ namespace {
 
 using Eigen::Vector3d;
 
-class GraspReachTest : public ::testing::Test {
+class GraspReachTest : public testing::ArmFixture {
  protected:
-  void SetUp() override {
-    std::string error;
-    ASSERT_TRUE(
-        model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &desc_, &error))
-        << error;
-    arm_ = std::make_unique<model::ArmModel>(desc_);
-    ASSERT_TRUE(LoadArmControlConfig(QUADSAG_SOURCE_DIR "/configs/controllers/arm_controller.yaml",
-                                     &config_, &error))
-        << error;
-    X_WB_.translation() = Vector3d(0, 0, 0.596);
-  }
-
   // A grasp at p (W) approaching along `approach`, closing along `closing`.
   static grasp_t Grasp(const Vector3d& p, const Vector3d& approach, const Vector3d& closing) {
     grasp_t g{};
@@ -42,10 +31,6 @@ class GraspReachTest : public ::testing::Test {
     return g;
   }
 
-  model::RobotDescription desc_;
-  std::unique_ptr<model::ArmModel> arm_;
-  ArmControlConfig config_;
-  Eigen::Isometry3d X_WB_ = Eigen::Isometry3d::Identity();
   GraspReachOptions options_;
 };
 

@@ -8,24 +8,18 @@
 #include <memory>
 #include <string>
 
+#include "arm_fixture.hpp"
 #include "quadsag/arm_control/arm_unit.hpp"
 #include "quadsag/arm_control/joint_units.hpp"
 #include "quadsag/model/description.hpp"
 
 namespace quadsag::arm_control::testing {
 
-class UnitSim : public ::testing::Test {
+class UnitSim : public ArmFixture {
  protected:
   void SetUp() override {
-    std::string error;
-    ASSERT_TRUE(
-        model::LoadRobotDescription(QUADSAG_SOURCE_DIR "/configs/robot/robot.yaml", &desc_, &error))
-        << error;
-    arm_ = std::make_unique<model::ArmModel>(desc_);
-    ASSERT_TRUE(LoadArmControlConfig(QUADSAG_SOURCE_DIR "/configs/controllers/arm_controller.yaml",
-                                     &config_, &error))
-        << error;
-    X_WB_.translation() = Eigen::Vector3d(0, 0, 0.596);
+    ArmFixture::SetUp();
+    if (HasFatalFailure()) return;
     arm_->set_gravity_A((X_WB_.linear() * arm_->X_BA().linear()).transpose() *
                         Eigen::Vector3d(0, 0, -9.81));
     model::ArmKinematics kin;
@@ -104,12 +98,8 @@ class UnitSim : public ::testing::Test {
     return -1;
   }
 
-  model::RobotDescription desc_;
-  std::unique_ptr<model::ArmModel> arm_;
-  ArmControlConfig config_;
   WristCircle circle_;
   Eigen::Matrix3d R_CEE_ = Eigen::Matrix3d::Identity();
-  Eigen::Isometry3d X_WB_ = Eigen::Isometry3d::Identity();
   sag_command_t sag_{};
   ArmTick tick_;
   ArmVector q_ = ArmVector::Zero(), qd_ = ArmVector::Zero(), tau_ = ArmVector::Zero();
