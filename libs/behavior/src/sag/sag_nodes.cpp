@@ -473,13 +473,9 @@ class RequestGrasps : public StatefulActionNode {
     if (!ctx_->reply_received) return NodeStatus::kRunning;
     ctx_->pending_request_id = 0;
     if (!ctx_->reply_success) return NodeStatus::kFailure;
-    ctx_->has_replaced_pregrasp = HasGrasp(*ctx_);
-    if (ctx_->has_replaced_pregrasp) {
-      const grasp_t& old = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
-      for (int i = 0; i < 3; ++i) {
-        ctx_->replaced_pregrasp[static_cast<std::size_t>(i)] = old.p_W_pregrasp[i];
-      }
-      ctx_->replaced_grasp = old;
+    ctx_->has_replaced_grasp = HasGrasp(*ctx_);
+    if (ctx_->has_replaced_grasp) {
+      ctx_->replaced_grasp = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
     }
     const int n = ctx_->num_reply_grasps;
     for (int i = 0; i < n; ++i) {
@@ -537,12 +533,12 @@ class SelectBestGrasp : public ActionNode {
     double near = 0;
     if (!GetInput("near_previous", &near)) return NodeStatus::kFailure;
     int pick = 0;
-    if (near > 0 && ctx_->has_replaced_pregrasp) {
+    if (near > 0 && ctx_->has_replaced_grasp) {
+      const double* p_old = ctx_->replaced_grasp.p_W_pregrasp;
       pick = -1;
       for (int i = 0; i < ctx_->num_grasps && pick < 0; ++i) {
         const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(i)];
-        if (std::hypot(g.p_W_pregrasp[0] - ctx_->replaced_pregrasp[0],
-                       g.p_W_pregrasp[1] - ctx_->replaced_pregrasp[1]) <= near)
+        if (std::hypot(g.p_W_pregrasp[0] - p_old[0], g.p_W_pregrasp[1] - p_old[1]) <= near)
           pick = i;
       }
       if (pick < 0) {  // none near: the replaced candidate stays

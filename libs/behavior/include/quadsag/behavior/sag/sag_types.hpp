@@ -143,11 +143,10 @@ struct SagContext {
   // selected (x, y; zero without a fresh sighting then): a grasp along a lying bottle is some
   // centimetres from the centroid without the bottle having moved.
   std::array<double, 2> grasp_target_offset{};
-  // The pre-grasp selected when the latest reply replaced the candidates (the base was placed
-  // for it); none if no candidate was selected then.
-  bool has_replaced_pregrasp = false;
-  std::array<double, 3> replaced_pregrasp{};
-  grasp_t replaced_grasp{};  // that candidate, kept when no new one is near it
+  // The candidate selected when the latest reply replaced the candidates (the base was placed
+  // for its pre-grasp; kept when no new one is near it); none if no candidate was selected then.
+  bool has_replaced_grasp = false;
+  grasp_t replaced_grasp{};
   // Outputs under construction.
   SagOutputs* out = nullptr;
   Phase phase = Phase::kSearch;
