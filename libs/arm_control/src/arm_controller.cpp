@@ -19,6 +19,7 @@ bool Has(int32_t units, int32_t bit) {
 ArmController::ArmController(const model::ArmModel& arm, const ArmControlConfig& config)
     : arm_(arm),
       config_(config),
+      grasp_pose_(config),
       look_near_(Cmd::ARM_LOOK_NEAR, config.near_q),
       home_posture_(Cmd::ARM_HOME_POSTURE, config.home_q),
       visual_servoing_(config.servo),

@@ -1,11 +1,20 @@
 #include "quadsag/arm_control/grasp_pose_unit.hpp"
 
-#include "quadsag/arm_control/torque_laws.hpp"
-
 namespace quadsag::arm_control {
 
 using Cmd = sag_command_t;
 using model::ArmFrame;
+
+GraspPoseUnit::GraspPoseUnit(const ArmControlConfig& k) {
+  generator_.SetPathShape(k.grasp_turn_until, k.grasp_final_speed_fraction);
+  gains_.kp_position = k.pose_kp_position;
+  gains_.kd_position = k.pose_kd_position;
+  gains_.kp_rotation = k.pose_kp_rotation;
+  gains_.kd_rotation = k.pose_kd_rotation;
+  gains_.null_kp = k.null_kp;
+  gains_.null_kd = k.null_kd;
+  gains_.pinv_damping = k.pose_pinv_damping;
+}
 
 void GraspPoseUnit::Start(const ArmContext&) {
   started_for_.setConstant(1e9);  // restart
@@ -27,7 +36,6 @@ void GraspPoseUnit::Step(const ArmContext& ctx, bool, bool, ArmUnitOutput& out) 
                                                  sag.grasp.quat_WG[2], sag.grasp.quat_WG[3])
                                   .normalized()
                                   .toRotationMatrix());
-    generator_.SetPathShape(k.grasp_turn_until, k.grasp_final_speed_fraction);
     generator_.Start(X_W_tool,
                      Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
                                      sag.grasp.p_W_pregrasp[2]),
@@ -43,16 +51,8 @@ void GraspPoseUnit::Step(const ArmContext& ctx, bool, bool, ArmUnitOutput& out) 
   const Eigen::Isometry3d X_AW = X_WA.inverse();
   Vector6d V_des = Vector6d::Zero();
   V_des.head<3>() = X_AW.linear() * v_W_des;
-  PoseImpedanceGains g;
-  g.kp_position = k.pose_kp_position;
-  g.kd_position = k.pose_kd_position;
-  g.kp_rotation = k.pose_kp_rotation;
-  g.kd_rotation = k.pose_kd_rotation;
-  g.null_kp = k.null_kp;
-  g.null_kd = k.null_kd;
-  g.pinv_damping = k.pose_pinv_damping;
   out.tau += PoseImpedanceTorque(t.J_tool, X_AW * X_W_des, t.kin.pose(ArmFrame::kToolCentre), V_des,
-                                 t.q, t.qd, k.home_q, g);
+                                 t.q, t.qd, k.home_q, gains_);
   out.wrist_target_A = t.p_A_wrist;
 }
 

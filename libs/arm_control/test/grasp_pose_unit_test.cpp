@@ -34,7 +34,7 @@ TEST_F(GraspPoseUnitTest, ToolReachesTheGraspAlongTheApproach) {
     sag_.grasp.p_W_tcp[i] = p_grasp[i];
     sag_.grasp.p_W_pregrasp[i] = p_pre[i];
   }
-  GraspPoseUnit unit;
+  GraspPoseUnit unit(config_);
   Begin(unit, true, true);
   Tick(unit, true, true);
   EXPECT_EQ(unit.Reached(), 0);
@@ -57,7 +57,7 @@ TEST_F(GraspPoseUnitTest, AMovedGraspRestartsThePath) {
   const Eigen::Isometry3d X_WA = X_WB_ * arm_->X_BA();
   const Vector3d p_tool = X_WA * tick_.kin.pose(ArmFrame::kToolCentre).translation();
   for (int i = 0; i < 3; ++i) sag_.grasp.p_W_tcp[i] = sag_.grasp.p_W_pregrasp[i] = p_tool[i];
-  GraspPoseUnit unit;
+  GraspPoseUnit unit(config_);
   Begin(unit, true, true);
   Tick(unit, true, true);
   EXPECT_TRUE(unit.generator().p_W_grasp().isApprox(p_tool, 1e-12));
