@@ -15,7 +15,7 @@ world:
   foot_friction: 1.0
   finger_friction: 1.0
   robot_friction: 0.5
-  object_rolling_resistance: 0.002  # m; a 3.5 cm ball rolling at 0.2 m/s stops within about 5 cm
+  object_rolling_resistance: 0.002  # m; a 3.5 cm ball kicked to 0.3 m/s rolls 5.8 cm and stops (world_test)
   max_contacts_per_pair: 4
   watchdog_timeout: 0.05        # s without a fresh command -> that subsystem goes to damping
   leg_damping_kd: 20

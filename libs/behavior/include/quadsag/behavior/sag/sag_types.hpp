@@ -56,7 +56,8 @@ struct SagOptions {
   // Before the first grasp request the target must stay still: its sightings within
   // still_tolerance (m) of one another for still_window_s, waited for up to still_timeout_s;
   // still but farther than still_max_offset (m) from the approach's end distance, it is
-  // approached again. A sliding object's view-to-view spread is about 1 cm with the base standing.
+  // approached again. In-process traces: a still object passes in 0.56-0.6 s (sag_0041,
+  // sag_0142, bottle_moving_grasp), i.e. its sightings stay within 2 cm from the first.
   double still_tolerance = 0.02;
   double still_window_s = 0.6;
   double still_timeout_s = 8.0;
