@@ -55,6 +55,7 @@ pose_pinv_damping: 0.02     # damping of the tool Jacobian's pseudo-inverse
 grasp_speed: 0.08
 grasp_turn_until: 0.7             # the hand has turned to the grasp 70 % of the way to the pre-grasp
 grasp_final_speed_fraction: 0.5   # pre-grasp -> grasp at this fraction of grasp_speed
+grasp_rise_first: 0.01            # a tool more than 1 cm below the pre-grasp rises to its height first
 grasp_position_tolerance: 0.015
 grasp_orientation_tolerance: 0.08
 # The final approach starts once the tool is at the pre-grasp (or after the wait): a lagging

@@ -4,7 +4,8 @@
   Entries in {braces} are set from the supervisor options (SagOptions) at start:
   target_class, grasp_class, detect_max_age_msec, lost_timeout_msec, grasp_timeout_msec,
   max_grasps, max_grasp_attempts, max_search_rotations, max_reacquisitions, ee_object_distance,
-  yaw_tolerance, target_tolerance (YAML key target_moved_tolerance), reobserve_timeout_msec
+  yaw_tolerance, target_tolerance (YAML key target_moved_tolerance), moved_persist_msec
+  (target_moved_persist_s), reobserve_timeout_msec
   (reobserve_timeout_s), hold_verify_msec (hold_verify_s), close_view_shift
   (close_view_max_shift), still_tolerance, still_msec (still_window_s), still_timeout_msec
   (still_timeout_s), still_max_offset. The subtrees share the main blackboard (_autoremap).
@@ -92,12 +93,13 @@
          the close view gives none), walking to it again only when its pre-grasp is more
          than close_view_shift from the one the base was placed for;
        - reaches, closes, lifts and holds the object up for hold_verify_msec before it counts.
-       From the wrist above the object until the fingers close, a fresh 3D sighting farther than
-       target_tolerance from where it was (relative to the grasp) means the object moved: the
-       grasp phase fails with target_moved set, and the Reacquire loop searches and approaches
-       it again.
+       From the wrist above the object until the fingers close, fresh 3D sightings farther than
+       target_tolerance from where it was (relative to the grasp) for moved_persist_msec mean
+       the object moved: the grasp phase fails with target_moved set, and the Reacquire loop
+       searches and approaches it again.
        SagOptions YAML keys (the supervisor's config file): grasp_reply_timeout_s,
-       max_grasps, max_grasp_attempts, target_moved_tolerance (m), reobserve_timeout_s,
+       max_grasps, max_grasp_attempts, target_moved_tolerance (m), target_moved_persist_s,
+       reobserve_timeout_s,
        hold_verify_s, close_view_max_shift (m), lift_height, gripper_force,
        empty_gripper_opening. -->
   <BehaviorTree ID="Grasp">
@@ -152,7 +154,8 @@
             </Timeout>
             <NoteTargetAtGrasp name="TargetFromAbove"/>
             <ReactiveSequence name="UnlessMoved">
-              <TargetNearGrasp tolerance="{target_tolerance}" within_msec="{detect_max_age_msec}" moved="{target_moved}"/>
+              <TargetNearGrasp tolerance="{target_tolerance}" within_msec="{detect_max_age_msec}"
+                               persist_msec="{moved_persist_msec}" moved="{target_moved}"/>
               <Sequence name="PlaceLookReach">
                 <Timeout name="PlaceTimeout" msec="20000">
                   <Sequence name="PlaceBase">
@@ -250,6 +253,7 @@
     <Condition ID="TargetNearGrasp">
       <input_port name="tolerance" type="double" default="0.07">m, how far the target may move</input_port>
       <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
+      <input_port name="persist_msec" type="int" default="0">time the sightings must stay beyond tolerance</input_port>
       <output_port name="moved" type="bool">set true when it fails</output_port>
     </Condition>
     <Action ID="NoteTargetAtGrasp"/>

@@ -17,8 +17,9 @@ GraspFilter MakeGraspReachFilter(std::shared_ptr<const model::ArmModel> arm,
       *why = "robot pose is not finite";
       return false;
     }
+    const model::ArmVector q_now = Eigen::Map<const model::ArmVector>(s.arm_q);
     const arm_control::GraspReachResult r =
-        arm_control::CheckGraspReach(g, X_WB, *arm, config, options);
+        arm_control::CheckGraspReach(g, X_WB, *arm, config, options, &q_now);
     if (!r.reachable) *why = r.why;
     return r.reachable;
   };

@@ -160,6 +160,8 @@ void GraspPoseGenerator::Start(const Eigen::Isometry3d& X_W_start,
   start_ = X_W_start;
   pregrasp_ = p_W_pregrasp;
   grasp_ = X_W_grasp;
+  rise_to_ = start_.translation();
+  if (p_W_pregrasp.z() - rise_to_.z() > rise_first_) rise_to_.z() = p_W_pregrasp.z();
   s_ = 0;
   settle_ = settle_at_pregrasp;
   waiting_ = false;
@@ -168,10 +170,13 @@ void GraspPoseGenerator::Start(const Eigen::Isometry3d& X_W_start,
 }
 
 Eigen::Isometry3d GraspPoseGenerator::Step(double speed, double dt, Eigen::Vector3d* v_W_des) {
+  // The first leg is start -> rise_to -> pre-grasp (rise_to = start without a rise), by length.
+  const Eigen::Vector3d& p0 = start_.translation();
+  const double rise = (rise_to_ - p0).norm();
+  const double first_length = rise + (pregrasp_ - rise_to_).norm();
+  const double final_length = (grasp_.translation() - pregrasp_).norm();
   const bool first_leg = s_ < 1.0;
-  const Eigen::Vector3d a = first_leg ? start_.translation() : pregrasp_;
-  const Eigen::Vector3d b = first_leg ? pregrasp_ : grasp_.translation();
-  const double length = (b - a).norm();
+  const double length = first_leg ? first_length : final_length;
   const double leg_speed = first_leg ? speed : final_speed_fraction_ * speed;  // slower last bit
   if (!waiting_ && s_ < 2.0) {
     s_ = length < 1e-6 ? std::floor(s_) + 1.0 : s_ + leg_speed * dt / length;
@@ -181,17 +186,28 @@ Eigen::Isometry3d GraspPoseGenerator::Step(double speed, double dt, Eigen::Vecto
     }
   }
   s_ = std::min(s_, 2.0);
-  const double u = s_ < 1.0 ? s_ : s_ - 1.0;
-  const Eigen::Vector3d a2 = s_ < 1.0 ? start_.translation() : pregrasp_;
-  const Eigen::Vector3d b2 = s_ < 1.0 ? pregrasp_ : grasp_.translation();
+  // The segment the path is on and the fraction u along it.
+  Eigen::Vector3d a = pregrasp_, b = grasp_.translation();
+  double u = s_ - 1.0;
+  if (s_ < 1.0) {
+    const double d = s_ * first_length;
+    if (rise == 0) {
+      a = p0, b = pregrasp_, u = s_;
+    } else if (d < rise) {
+      a = p0, b = rise_to_, u = d / rise;
+    } else {
+      const double l = first_length - rise;
+      a = rise_to_, b = pregrasp_, u = l > 1e-9 ? (d - rise) / l : 1.0;
+    }
+  }
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = a2 + u * (b2 - a2);
+  X.translation() = a + u * (b - a);
   const Eigen::Quaterniond q0(start_.linear()), q1(grasp_.linear());
   X.linear() = q0.slerp(std::min(s_ / turn_until_, 1.0), q1).toRotationMatrix();
   if (v_W_des != nullptr) {
-    const double l2 = (b2 - a2).norm();
+    const double l2 = (b - a).norm();
     *v_W_des = (waiting_ || s_ >= 2.0 || l2 < 1e-6) ? Eigen::Vector3d::Zero()
-                                                    : Eigen::Vector3d((b2 - a2) / l2 * leg_speed);
+                                                    : Eigen::Vector3d((b - a) / l2 * leg_speed);
   }
   return X;
 }

@@ -6,7 +6,7 @@ using Cmd = sag_command_t;
 using model::ArmFrame;
 
 GraspPoseUnit::GraspPoseUnit(const ArmControlConfig& k) {
-  generator_.SetPathShape(k.grasp_turn_until, k.grasp_final_speed_fraction);
+  generator_.SetPathShape(k.grasp_turn_until, k.grasp_final_speed_fraction, k.grasp_rise_first);
   gains_.kp_position = k.pose_kp_position;
   gains_.kd_position = k.pose_kd_position;
   gains_.kp_rotation = k.pose_kp_rotation;

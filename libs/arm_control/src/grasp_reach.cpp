@@ -42,7 +42,7 @@ Eigen::Isometry3d PredictGraspStance(const grasp_t& grasp, const Eigen::Isometry
 
 GraspReachResult CheckGraspReach(const grasp_t& grasp, const Eigen::Isometry3d& X_WB_now,
                                  const model::ArmModel& arm, const ArmControlConfig& k,
-                                 const GraspReachOptions& o) {
+                                 const GraspReachOptions& o, const model::ArmVector* q_now) {
   GraspReachResult out;
   const Eigen::Quaterniond q_WG(grasp.quat_WG[0], grasp.quat_WG[1], grasp.quat_WG[2],
                                 grasp.quat_WG[3]);
@@ -61,7 +61,7 @@ GraspReachResult CheckGraspReach(const grasp_t& grasp, const Eigen::Isometry3d& 
   const Pose poses[] = {{"pre-grasp", Vec(grasp.p_W_pregrasp)},
                         {"grasp", Vec(grasp.p_W_tcp)},
                         {"lift", Vec(grasp.p_W_tcp) + Eigen::Vector3d(0, 0, o.lift_height)}};
-  model::ArmVector seed = k.home_q;
+  model::ArmVector seed = q_now != nullptr && q_now->allFinite() ? *q_now : k.home_q;
   const model::ArmVector& lo = arm.lower_limits();
   const model::ArmVector& hi = arm.upper_limits();
   for (const Pose& pose : poses) {

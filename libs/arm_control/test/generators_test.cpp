@@ -190,6 +190,43 @@ TEST(GraspPoseGenerator, PathShapeSetsTheTurnAndTheFinalSpeed) {
   EXPECT_NEAR(X.translation().x(), 0.11, 1e-9);  // full speed on the last leg
 }
 
+// A hand that starts below a top-down pre-grasp (left low by the crouch, beside a tall box)
+// first rises straight up to the pre-grasp's height, then goes across: the straight line
+// would sweep it through the box's top edge. A start above the pre-grasp goes straight.
+TEST(GraspPoseGenerator, AHandBelowThePreGraspRisesToItsHeightFirst) {
+  GraspPoseGenerator g;
+  g.SetPathShape(0.7, 0.5, /*rise_first=*/0.01);
+  Isometry3d start = Isometry3d::Identity();
+  start.translation() = Vector3d(0, 0, 0.18);
+  Isometry3d grasp = Isometry3d::Identity();
+  grasp.translation() = Vector3d(0.12, 0, 0.117);
+  const Vector3d pregrasp(0.12, 0, 0.217);
+  g.Start(start, pregrasp, grasp, /*settle_at_pregrasp=*/true);
+  EXPECT_TRUE(g.rises_first());
+  Vector3d v;
+  Isometry3d X;
+  // 0.037 m up, then 0.12 m across, at 0.1 m/s in 0.01 s steps.
+  for (int k = 0; k < 3; ++k) X = g.Step(0.1, 0.01, &v);
+  EXPECT_NEAR(X.translation().x(), 0.0, 1e-9);
+  EXPECT_NEAR(X.translation().z(), 0.183, 1e-9);
+  EXPECT_TRUE(v.isApprox(Vector3d(0, 0, 0.1)));
+  double min_z = 1.0;  // of the points off the vertical
+  for (int k = 0; k < 300 && !g.at_pregrasp(); ++k) {
+    X = g.Step(0.1, 0.01, &v);
+    if (X.translation().x() > 1e-9) min_z = std::min(min_z, X.translation().z());
+  }
+  ASSERT_TRUE(g.at_pregrasp());
+  EXPECT_NEAR(min_z, 0.217, 1e-9);  // across at the pre-grasp's height only
+  EXPECT_TRUE(X.translation().isApprox(pregrasp, 1e-9));
+  // Above the pre-grasp (a side grasp lower than the hand): the straight line.
+  start.translation() = Vector3d(0, 0, 0.30);
+  g.Start(start, pregrasp, grasp);
+  EXPECT_FALSE(g.rises_first());
+  X = g.Step(0.1, 0.01, &v);
+  EXPECT_GT(X.translation().x(), 0.0);
+  EXPECT_LT(X.translation().z(), 0.30);
+}
+
 TEST(GraspPoseGenerator, WithSettlingTheFinalApproachWaitsForTheToolAtThePreGrasp) {
   GraspPoseGenerator g;
   Isometry3d grasp = Isometry3d::Identity();

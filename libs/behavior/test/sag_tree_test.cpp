@@ -543,9 +543,13 @@ TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
   for (int i = 0; i < 50; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
   arm.object_visible = true;
   SeeAt(grasp_at[0] + along + 0.06, grasp_at[1] + 0.04, grasp_at[2]);  // 7.2 cm: it moved
-  const SagOutputs& o = StepOnce();
-  EXPECT_EQ(o.phase, Phase::kSearch) << "back to the search at once";
-  EXPECT_EQ(o.command.base_units & Cmd::BASE_MOVE_FORWARD_GRASP, 0);
+  // Back to the search once it stayed there target_moved_persist_s (0.3 s, 15 ticks).
+  int ticks = 0;
+  ASSERT_TRUE(StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; },
+                        50));
+  EXPECT_GE(ticks, 15);
+  EXPECT_LE(ticks, 17);
+  EXPECT_EQ(log.back().find("MOVE_FORWARD_GRASP"), std::string::npos);
   EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), true);
   EXPECT_FALSE(LogHas("arm=GRASP_POSE base=ADJUST_PITCH open grasp#11"));
   EXPECT_EQ(arm.closes, 0);
@@ -602,7 +606,7 @@ TEST_F(SagTreeTest, ATargetStillOutOfReachIsApproachedAgain) {
 // The reference of the moved check is taken again once the wrist camera is above the object:
 // from there a lying bottle's centroid sat 10 cm from the far view's (sag_0049, not moving).
 // An object pushed away during the reach (0.2 m/s, a lying bottle hit by the hand) ends the
-// phase before the fingers close on the empty spot.
+// phase before the fingers close on the empty spot; a single stray sighting does not.
 TEST_F(SagTreeTest, MovedCheckStartsAboveTheObjectAndCoversTheReach) {
   options.target_moved_tolerance = 0.07;
   Create();
@@ -616,9 +620,19 @@ TEST_F(SagTreeTest, MovedCheckStartsAboveTheObjectAndCoversTheReach) {
   arm.blocked = {Cmd::ARM_GRASP_POSE};  // a slow reach
   ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
   for (int i = 0; i < 25; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
-  // Pushed 8 cm (relative to the view from above) during the reach.
+  // One stray centroid 8 cm away (the camera rising beside a tall box, sag_0041) is no move.
   SeeAt(grasp_at[0] + 0.086 + 0.08, grasp_at[1] + 0.047, grasp_at[2]);
-  EXPECT_EQ(StepOnce().phase, Phase::kSearch);
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  SeeAt(grasp_at[0] + 0.086, grasp_at[1] + 0.047, grasp_at[2]);
+  for (int i = 0; i < 25; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), false);
+  // Pushed 8 cm (relative to the view from above) during the reach, and it stays there.
+  SeeAt(grasp_at[0] + 0.086 + 0.08, grasp_at[1] + 0.047, grasp_at[2]);
+  int ticks = 0;
+  ASSERT_TRUE(StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; },
+                        50));
+  EXPECT_GE(ticks, 15);
+  EXPECT_LE(ticks, 17);
   EXPECT_EQ(arm.closes, 0);
   EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), true);
 }

@@ -202,29 +202,42 @@ class TargetNearGrasp : public ConditionNode {
   static PortList ProvidedPorts() {
     return {InputPort<double>("tolerance", 0.07, "m, how far the target may move"),
             InputPort<int>("within_msec", 300, "max age of the 3D sighting"),
+            InputPort<int>("persist_msec", 0, "time the sightings must stay beyond tolerance"),
             OutputPort<bool>("moved", "set true when it fails")};
   }
 
  protected:
   NodeStatus Check() override {
     double tolerance = 0;
-    int within = 0;
-    if (!GetInput("tolerance", &tolerance) || !GetInput("within_msec", &within)) {
+    int within = 0, persist = 0;
+    if (!GetInput("tolerance", &tolerance) || !GetInput("within_msec", &within) ||
+        !GetInput("persist_msec", &persist)) {
       return NodeStatus::kFailure;
     }
+    // Not ticked for a while: a new check (a new reach), not the end of the last one.
+    if (ctx_->now_us - last_check_us_ > kResumeGapUs) far_since_us_ = -1;
+    last_check_us_ = ctx_->now_us;
     if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_)) {
       return NodeStatus::kSuccess;
     }
     const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
     const double d = std::hypot(ctx_->p_W_target[0] - g.p_W_tcp[0] - ctx_->grasp_target_offset[0],
                                 ctx_->p_W_target[1] - g.p_W_tcp[1] - ctx_->grasp_target_offset[1]);
-    if (d <= tolerance) return NodeStatus::kSuccess;
+    if (d <= tolerance) {
+      far_since_us_ = -1;
+      return NodeStatus::kSuccess;
+    }
+    if (far_since_us_ < 0) far_since_us_ = ctx_->target_3d_us;
+    if (ctx_->target_3d_us - far_since_us_ < int64_t{persist} * 1000) return NodeStatus::kSuccess;
     SetOutput("moved", true);
     return NodeStatus::kFailure;
   }
 
  private:
+  static constexpr int64_t kResumeGapUs = 200000;
   SagContext* ctx_;
+  int64_t far_since_us_ = -1;  // sighting time of the first of the far sightings in a row
+  int64_t last_check_us_ = -1;
 };
 
 // Takes TargetNearGrasp's reference anew from the latest fresh sighting: once the wrist camera

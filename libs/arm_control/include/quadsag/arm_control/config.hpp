@@ -92,6 +92,7 @@ struct ArmControlConfig {
   double grasp_speed = 0.08;          // m/s along the approach line
   double grasp_turn_until = 0.7;      // fraction of the way to the pre-grasp the hand turns over
   double grasp_final_speed_fraction = 0.5;  // of grasp_speed, pre-grasp -> grasp
+  double grasp_rise_first = 0.01;  // m: a tool this far below the pre-grasp rises to it first
   double grasp_position_tolerance = 0.015;
   double grasp_orientation_tolerance = 0.08;
   // The final approach starts once the tool is this close to the pre-grasp pose (or after
@@ -189,6 +190,7 @@ void ArmControlConfig::Serialize(A* a) {
   a->VisitOptional("grasp_speed", &grasp_speed, Bounds{1e-3, 1.0});
   a->VisitOptional("grasp_turn_until", &grasp_turn_until, Bounds{0.01, 1.0});
   a->VisitOptional("grasp_final_speed_fraction", &grasp_final_speed_fraction, Bounds{0.01, 1.0});
+  a->VisitOptional("grasp_rise_first", &grasp_rise_first, Bounds{0.0, 1.0});
   a->VisitOptional("grasp_position_tolerance", &grasp_position_tolerance, Bounds{1e-4, 0.2});
   a->VisitOptional("grasp_orientation_tolerance", &grasp_orientation_tolerance, Bounds{1e-4, 1.0});
   a->VisitOptional("pregrasp_position_tolerance", &pregrasp_position_tolerance, Bounds{1e-4, 0.2});

@@ -123,7 +123,10 @@ bool PostureReached(const Eigen::Matrix<double, 7, 1>& q, const Eigen::Matrix<do
 
 // ARM_GRASP_POSE: tool-centre trajectory in W, a straight line from the start to the pre-grasp
 // (orientation slerped to the grasp's over the first 70 % of it, so the hand arrives turned),
-// then to the grasp at half speed (both fractions: SetPathShape). With settling on, the final
+// then to the grasp at half speed (both fractions: SetPathShape). A start more than rise_first
+// below the pre-grasp first rises straight up to its height: the crouch for a low grasp leaves
+// the hand a few centimetres above a tall box, and a straight line to a top-down pre-grasp swept
+// the turning fingers through its top edge (sag_0041, sag_0118). With settling on, the final
 // approach waits at the pre-grasp until the tool is there (Settle()): an impedance-tracked tool
 // lags its reference, and starting the approach from behind cuts the corner into the object.
 class GraspPoseGenerator {
@@ -132,9 +135,10 @@ class GraspPoseGenerator {
              const Eigen::Isometry3d& X_W_grasp, bool settle_at_pregrasp = false);
   // turn_until: fraction of the way to the pre-grasp by which the hand has turned;
   // final_speed_fraction: speed of the final approach relative to the first leg's.
-  void SetPathShape(double turn_until, double final_speed_fraction) {
+  void SetPathShape(double turn_until, double final_speed_fraction, double rise_first = 1e9) {
     turn_until_ = turn_until;
     final_speed_fraction_ = final_speed_fraction;
+    rise_first_ = rise_first;
   }
   // Advances along the path (speed m/s) and returns the desired tool-centre pose in W and its
   // linear velocity.
@@ -147,6 +151,7 @@ class GraspPoseGenerator {
                      double orientation_tolerance);
   bool reached() const { return reached_; }
   bool at_pregrasp() const { return s_ >= 1.0; }
+  bool rises_first() const { return (rise_to_ - start_.translation()).norm() > 0; }
   bool waiting() const { return waiting_; }
   Eigen::Vector3d p_W_grasp() const { return grasp_.translation(); }
 
@@ -154,9 +159,11 @@ class GraspPoseGenerator {
   Eigen::Isometry3d start_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d grasp_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d pregrasp_ = Eigen::Vector3d::Zero();
-  double s_ = 0;  // 0..1 start -> pre-grasp, 1..2 pre-grasp -> grasp
+  Eigen::Vector3d rise_to_ = Eigen::Vector3d::Zero();  // the first leg's corner (start if none)
+  double s_ = 0;  // 0..1 start -> (rise_to ->) pre-grasp, 1..2 pre-grasp -> grasp
   double turn_until_ = 0.7;
   double final_speed_fraction_ = 0.5;
+  double rise_first_ = 1e9;
   bool settle_ = false;
   bool waiting_ = false;
   double waited_ = 0;

@@ -32,8 +32,12 @@ struct GraspReachResult {
 Eigen::Isometry3d PredictGraspStance(const grasp_t& grasp, const Eigen::Isometry3d& X_WB_now,
                                      const model::ArmModel& arm, const ArmControlConfig& config);
 
+// q_now, when given, are the arm's present joints: the IK starts from them (else from home), as
+// the grasp units' path does. The pose impedance converges locally: a pose solvable only on
+// another branch (from home) is one the arm stalls short of, a joint at its limit (sag_0142).
 GraspReachResult CheckGraspReach(const grasp_t& grasp, const Eigen::Isometry3d& X_WB_now,
                                  const model::ArmModel& arm, const ArmControlConfig& config,
-                                 const GraspReachOptions& options);
+                                 const GraspReachOptions& options,
+                                 const model::ArmVector* q_now = nullptr);
 
 }  // namespace quadsag::arm_control

@@ -45,6 +45,10 @@ struct SagOptions {
   // draws: a still object's centroid moves with the view by up to 4.5 cm (3.5 typical for
   // boxes, 2.5 for bottles, 1.5 for balls); one sliding at 0.19 m/s passes 7 cm in 0.3 s.
   double target_moved_tolerance = 0.07;
+  // s: the moved check fails only when the sightings stay beyond the tolerance this long. One
+  // stray centroid (the wrist camera rising beside a tall box, sag_0041) is not a move; a
+  // pushed object stays away.
+  double target_moved_persist_s = 0.3;
   // s: how long a re-observation (close view, retry) waits for a fresh sighting.
   double reobserve_timeout_s = 2.0;
   // s: the lifted pose is held this long, then the object must still be in the gripper.
@@ -80,6 +84,7 @@ struct SagOptions {
     a->VisitOptional("lift_height", &lift_height, config::Bounds{0.0, 1.0});
     a->VisitOptional("empty_gripper_opening", &empty_gripper_opening, config::Bounds{0.0, 0.085});
     a->VisitOptional("target_moved_tolerance", &target_moved_tolerance, config::Bounds{0.01, 1.0});
+    a->VisitOptional("target_moved_persist_s", &target_moved_persist_s, config::Bounds{0.0, 5.0});
     a->VisitOptional("reobserve_timeout_s", &reobserve_timeout_s, config::Bounds{0.1, 30.0});
     a->VisitOptional("hold_verify_s", &hold_verify_s, config::Bounds{0.0, 10.0});
     a->VisitOptional("close_view_max_shift", &close_view_max_shift, config::Bounds{0.0, 0.5});
