@@ -64,6 +64,7 @@ pregrasp_position_tolerance: 0.012
 pregrasp_orientation_tolerance: 0.10
 pregrasp_max_wait: 2.0
 grasp_restart_distance: 1.0e-6   # m: a command grasp that moved more restarts the path
+grasp_shift_distance: 0.03       # m: ... unless it moved this little, position only: the path shifts
 
 # ---- base reference generators
 maintain_kp: 1.0

@@ -8,7 +8,8 @@
   (target_moved_persist_s), reobserve_timeout_msec
   (reobserve_timeout_s), hold_verify_msec (hold_verify_s), close_view_shift
   (close_view_max_shift), still_tolerance, still_msec (still_window_s), still_timeout_msec
-  (still_timeout_s), still_max_offset. The subtrees share the main blackboard (_autoremap).
+  (still_timeout_s), still_max_offset, reach_correction, reach_max_shift, reach_tip_drop,
+  reach_track_sightings. The subtrees share the main blackboard (_autoremap).
 -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
   <BehaviorTree ID="SAG">
@@ -185,9 +186,19 @@
                     <AdjustPitch name="AdjustPitchCloseView"/>
                   </Sequence>
                 </ForceSuccess>
-                <!-- A candidate the arm cannot reach in time is given up (and the view renewed). -->
+                <!-- A candidate the arm cannot reach in time is given up (and the view renewed).
+                     Closed loop: fresh sightings shift the reach target by up to
+                     reach_max_shift; an object that moved farther or tipped fails the attempt,
+                     and the next one looks again and re-plans. -->
                 <Timeout name="ReachTimeout" msec="12000">
-                  <ReachGrasp/>
+                  <ReactiveSequence name="ClosedLoopReach">
+                    <TrackTarget name="CorrectReach" enabled="{reach_correction}"
+                                 max_shift="{reach_max_shift}" tip_drop="{reach_tip_drop}"
+                                 sightings="{reach_track_sightings}"
+                                 within_msec="{detect_max_age_msec}"
+                                 persist_msec="{moved_persist_msec}"/>
+                    <ReachGrasp/>
+                  </ReactiveSequence>
                 </Timeout>
               </Sequence>
             </ReactiveSequence>
@@ -255,6 +266,14 @@
       <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
       <input_port name="persist_msec" type="int" default="0">time the sightings must stay beyond tolerance</input_port>
       <output_port name="moved" type="bool">set true when it fails</output_port>
+    </Condition>
+    <Condition ID="TrackTarget">
+      <input_port name="enabled" type="bool" default="true">false: always SUCCESS, no shift</input_port>
+      <input_port name="max_shift" type="double" default="0.02">m, largest horizontal correction</input_port>
+      <input_port name="tip_drop" type="double" default="0.04">m, a centroid this much lower: tipped</input_port>
+      <input_port name="sightings" type="int" default="5">median over this many latest sightings</input_port>
+      <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
+      <input_port name="persist_msec" type="int" default="300">time beyond max_shift or tip_drop to fail</input_port>
     </Condition>
     <Action ID="NoteTargetAtGrasp"/>
     <Decorator ID="HoldPlacement"/>

@@ -28,7 +28,21 @@ void GraspPoseUnit::Step(const ArmContext& ctx, bool, bool, ArmUnitOutput& out) 
   const Eigen::Isometry3d X_WA = t.X_WB * ctx.arm.X_BA();
   const Eigen::Isometry3d X_W_tool = X_WA * t.kin.pose(ArmFrame::kToolCentre);
   const Eigen::Vector3d p_W_grasp(sag.grasp.p_W_tcp[0], sag.grasp.p_W_tcp[1], sag.grasp.p_W_tcp[2]);
-  if ((p_W_grasp - started_for_).norm() > k.grasp_restart_distance) {
+  const Eigen::Vector3d p_W_pregrasp(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
+                                     sag.grasp.p_W_pregrasp[2]);
+  const Eigen::Quaterniond q_WG(sag.grasp.quat_WG[0], sag.grasp.quat_WG[1], sag.grasp.quat_WG[2],
+                                sag.grasp.quat_WG[3]);
+  const Eigen::Vector3d moved = p_W_grasp - started_for_;
+  // The same grasp shifted as a whole (the closed-loop reach): the path shifts, no restart.
+  const bool shifted = moved.norm() > k.grasp_restart_distance &&
+                       moved.norm() <= k.grasp_shift_distance &&
+                       ((p_W_pregrasp - started_pregrasp_) - moved).norm() < 1e-9 &&
+                       q_WG.coeffs() == started_quat_.coeffs();
+  if (shifted) {
+    generator_.Shift(moved);
+    started_for_ = p_W_grasp;
+    started_pregrasp_ = p_W_pregrasp;
+  } else if (moved.norm() > k.grasp_restart_distance) {
     Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
     X_WG.translation() = p_W_grasp;
     X_WG.linear() =
@@ -41,6 +55,8 @@ void GraspPoseUnit::Step(const ArmContext& ctx, bool, bool, ArmUnitOutput& out) 
                                      sag.grasp.p_W_pregrasp[2]),
                      X_WG, /*settle_at_pregrasp=*/true);
     started_for_ = p_W_grasp;
+    started_pregrasp_ = p_W_pregrasp;
+    started_quat_ = q_WG;
   }
   generator_.Settle(X_W_tool, k.pregrasp_position_tolerance, k.pregrasp_orientation_tolerance,
                     k.pregrasp_max_wait, dt);

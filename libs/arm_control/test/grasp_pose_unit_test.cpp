@@ -50,6 +50,51 @@ TEST_F(GraspPoseUnitTest, ToolReachesTheGraspAlongTheApproach) {
             config_.grasp_orientation_tolerance);
 }
 
+// The supervisor's closed-loop reach shifts the same grasp (tool centre and pre-grasp alike)
+// by up to 2 cm: the path shifts with it and keeps its progress (no restart back through the
+// pre-grasp), and the tool ends at the shifted grasp.
+TEST_F(GraspPoseUnitTest, AShiftedGraspShiftsThePathWithoutARestart) {
+  const Eigen::Isometry3d X_WA = X_WB_ * arm_->X_BA();
+  const Eigen::Isometry3d X_W_tool = X_WA * tick_.kin.pose(ArmFrame::kToolCentre);
+  const Eigen::Matrix3d R_tool = X_W_tool.linear();
+  Eigen::Matrix3d R_WG;
+  R_WG.col(0) = R_tool.col(2);
+  R_WG.col(1) = R_tool.col(0);
+  R_WG.col(2) = R_tool.col(1);
+  const Eigen::Quaterniond quat(R_WG);
+  sag_.has_grasp = true;
+  sag_.grasp.quat_WG[0] = quat.w();
+  sag_.grasp.quat_WG[1] = quat.x();
+  sag_.grasp.quat_WG[2] = quat.y();
+  sag_.grasp.quat_WG[3] = quat.z();
+  const Vector3d p_grasp = X_W_tool.translation() + 0.08 * R_tool.col(2);
+  const Vector3d p_pre = X_W_tool.translation() + 0.03 * R_tool.col(2);
+  for (int i = 0; i < 3; ++i) {
+    sag_.grasp.p_W_tcp[i] = p_grasp[i];
+    sag_.grasp.p_W_pregrasp[i] = p_pre[i];
+  }
+  GraspPoseUnit unit(config_);
+  Begin(unit, true, true);
+  for (int i = 0; i < 2000 && !unit.generator().at_pregrasp(); ++i) Tick(unit, true, true);
+  ASSERT_TRUE(unit.generator().at_pregrasp());
+  const Vector3d shift(0.015, -0.01, 0.0);
+  for (int i = 0; i < 3; ++i) {
+    sag_.grasp.p_W_tcp[i] += shift[i];
+    sag_.grasp.p_W_pregrasp[i] += shift[i];
+  }
+  Tick(unit, true, true);
+  EXPECT_TRUE(unit.generator().at_pregrasp()) << "restarted instead of shifted";
+  EXPECT_TRUE(unit.generator().p_W_grasp().isApprox(p_grasp + shift, 1e-12));
+  ASSERT_GT(RunUntilReached(unit, true, true, Cmd::ARM_GRASP_POSE, 10.0), 0);
+  const Vector3d p_end = (X_WA * tick_.kin.pose(ArmFrame::kToolCentre)).translation();
+  EXPECT_LE((p_end - (p_grasp + shift)).norm(), config_.grasp_position_tolerance);
+  // A larger move (5 cm) is a new grasp: the path restarts from the tool.
+  sag_.grasp.p_W_tcp[0] += 0.05;
+  sag_.grasp.p_W_pregrasp[0] += 0.05;
+  Tick(unit, true, true);
+  EXPECT_FALSE(unit.generator().at_pregrasp());
+}
+
 // A grasp that moves restarts the path from where the tool is; Start() forgets the old one.
 TEST_F(GraspPoseUnitTest, AMovedGraspRestartsThePath) {
   sag_.has_grasp = true;

@@ -637,6 +637,91 @@ TEST_F(SagTreeTest, MovedCheckStartsAboveTheObjectAndCoversTheReach) {
   EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), true);
 }
 
+// The closed-loop reach: during ReachGrasp the median of the latest 5 sightings, relative to
+// the reach's first median, shifts the commanded grasp (tool centre and pre-grasp alike). A
+// single stray sighting moves the median by nothing. Beyond reach_max_shift (2 cm) for 0.3 s
+// the reach aborts before the fingers close: the attempt fails, and the next one looks again
+// from above and requests new grasps (no re-approach: a 3 cm move is not target_moved).
+TEST_F(SagTreeTest, TheReachFollowsASmallMoveAndAbortsOnALargerOne) {
+  Create();
+  arm.object_visible = true;
+  const double x = grasp_at[0], y = grasp_at[1], z = grasp_at[2];
+  SeeAt(x, y, z);
+  arm.blocked = {Cmd::ARM_GRASP_POSE};  // a slow reach
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+  for (int i = 0; i < 10; ++i) StepOnce();  // the reference: 5 sightings at (x, y)
+  // One stray sighting 5 cm off: the median does not move.
+  SeeAt(x + 0.05, y, z);
+  EXPECT_DOUBLE_EQ(StepOnce().command.grasp.p_W_tcp[0], x);
+  // Pushed 1.2 cm along x and 0.5 cm along y: the grasp follows once 3 of 5 sightings agree.
+  SeeAt(x + 0.012, y + 0.005, z);
+  for (int i = 0; i < 5; ++i) StepOnce();
+  const sag_command_t c = StepOnce().command;
+  EXPECT_NEAR(c.grasp.p_W_tcp[0], x + 0.012, 1e-12);
+  EXPECT_NEAR(c.grasp.p_W_tcp[1], y + 0.005, 1e-12);
+  EXPECT_NEAR(c.grasp.p_W_tcp[2], z, 1e-12);
+  EXPECT_NEAR(c.grasp.p_W_pregrasp[0], x + 0.012, 1e-12);
+  EXPECT_NEAR(c.grasp.p_W_pregrasp[2], z + 0.10, 1e-12);
+  EXPECT_EQ(c.arm_units, int32_t{Cmd::ARM_GRASP_POSE});
+  // 3 cm: the reach is aborted 0.3 s after the median got there, with no close.
+  SeeAt(x + 0.03, y, z);
+  int ticks = 0;
+  ASSERT_TRUE(StepUntil(
+      [&](const SagOutputs& o) { return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0; },
+      60));
+  EXPECT_GE(ticks, 3 + 15);
+  EXPECT_LE(ticks, 3 + 17);
+  EXPECT_EQ(arm.closes, 0);
+  EXPECT_EQ(log.back(), "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21")
+      << "re-observing from above the last grasp";
+  EXPECT_EQ(*sup->tree().blackboard().Get<bool>("target_moved"), false);
+  // The new view's grasp is taken where the object is now, with no shift left over.
+  grasp_at[0] += 0.03;
+  arm.blocked.clear();
+  // Reply 3 from the retry view, reply 4 from the close view (its best, #41, is reached).
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#41"));
+  EXPECT_NEAR(StepOnce().command.grasp.p_W_tcp[0], x + 0.03, 1e-12);
+  ASSERT_TRUE(StepUntil([](const SagOutputs& o) { return o.phase == Phase::kDone; }));
+  EXPECT_EQ(arm.closes, 1);
+  EXPECT_EQ(step_allocations, 0);
+}
+
+// A standing object whose centroid drops by more than reach_tip_drop (4 cm) during the reach
+// has tipped over: the reach aborts and the next attempt looks again (a lying grasp).
+TEST_F(SagTreeTest, AnObjectTippedDuringTheReachAbortsIt) {
+  Create();
+  arm.object_visible = true;
+  SeeAt(grasp_at[0], grasp_at[1], 0.10);
+  arm.blocked = {Cmd::ARM_GRASP_POSE};
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+  for (int i = 0; i < 10; ++i) StepOnce();
+  SeeAt(grasp_at[0] + 0.01, grasp_at[1], 0.035);  // lying: the centroid at its radius
+  ASSERT_TRUE(StepUntil(
+      [](const SagOutputs& o) { return (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0; }, 60));
+  EXPECT_EQ(arm.closes, 0);
+  const int before = grasp_requests;
+  arm.blocked.clear();
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#41"));
+  EXPECT_EQ(grasp_requests, before + 2) << "fresh requests from the view above and close";
+}
+
+// Switched off (reach_correction: false) the reach target is the candidate's, whatever is seen.
+TEST_F(SagTreeTest, WithoutReachCorrectionTheCandidateIsReachedAsPlanned) {
+  options.reach_correction = false;
+  Create();
+  arm.object_visible = true;
+  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
+  arm.blocked = {Cmd::ARM_GRASP_POSE};
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+  for (int i = 0; i < 10; ++i) StepOnce();
+  SeeAt(grasp_at[0] + 0.015, grasp_at[1], grasp_at[2]);
+  for (int i = 0; i < 40; ++i) {
+    const SagOutputs& o = StepOnce();
+    ASSERT_EQ(o.command.arm_units, int32_t{Cmd::ARM_GRASP_POSE}) << i;
+    ASSERT_DOUBLE_EQ(o.command.grasp.p_W_tcp[0], grasp_at[0]) << i;
+  }
+}
+
 // A slip during the held lift fails the attempt (not done): the robot looks again and
 // grasps anew. Without a slip the lift is held hold_verify_s before done.
 TEST_F(SagTreeTest, DropDuringHoldFailsTheAttempt) {

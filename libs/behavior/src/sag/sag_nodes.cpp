@@ -1,5 +1,6 @@
 #include "quadsag/behavior/sag/sag_nodes.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "quadsag/arm_command_t.hpp"
@@ -58,6 +59,7 @@ bool NoteTargetOffset(SagContext* ctx) {
 void SelectGrasp(SagContext* ctx, int index) {
   ctx->grasp_index = index;
   ctx->grasp_target_offset = {0.0, 0.0};
+  ctx->grasp_correction = {0.0, 0.0};
   NoteTargetOffset(ctx);
 }
 
@@ -76,6 +78,10 @@ void EmitUnits(SagContext* ctx, const UnitSpec& spec, Side side, double distance
   if (spec.uses_grasp && HasGrasp(*ctx)) {
     cmd.has_grasp = true;
     cmd.grasp = ctx->grasps[static_cast<std::size_t>(ctx->grasp_index)];
+    for (int i = 0; i < 2; ++i) {  // the closed-loop reach's shift (TrackTarget)
+      cmd.grasp.p_W_tcp[i] += ctx->grasp_correction[static_cast<std::size_t>(i)];
+      cmd.grasp.p_W_pregrasp[i] += ctx->grasp_correction[static_cast<std::size_t>(i)];
+    }
     if (spec.lift) {
       // A straight Cartesian lift at the grasp speed: the old grasp point is the "pre-grasp"
       // of the raised one. A joint-space move would swing the object out of the fingers.
@@ -237,6 +243,104 @@ class TargetNearGrasp : public ConditionNode {
   static constexpr int64_t kResumeGapUs = 200000;
   SagContext* ctx_;
   int64_t far_since_us_ = -1;  // sighting time of the first of the far sightings in a row
+  int64_t last_check_us_ = -1;
+};
+
+// The closed-loop reach (beside ReachGrasp in a ReactiveSequence). Each fresh 3D sighting goes
+// into a ring; the median of the latest `sightings` of them, relative to the first full ring's
+// median of this reach, is how far the object moved since the reach began. Up to max_shift
+// (horizontally) it shifts the commanded grasp (SagContext::grasp_correction, on top of the
+// shift it had when the reach began); beyond it, or with the median dropped by more than
+// tip_drop (tipped), for persist_msec, it fails: the attempt ends before the hand meets the
+// object, and the next one looks again and re-plans. No fresh sighting (the hand in the view
+// at the end of the reach): the shift stays. The median, not the latest sighting: the wrist
+// camera's centroid of a still object jitters with the view by a centimetre or two.
+class TrackTarget : public ConditionNode {
+ public:
+  TrackTarget(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<bool>("enabled", true, "false: always SUCCESS, no shift"),
+            InputPort<double>("max_shift", 0.02, "m, largest horizontal correction"),
+            InputPort<double>("tip_drop", 0.04, "m, a centroid this much lower: tipped"),
+            InputPort<int>("sightings", 5, "median over this many latest sightings"),
+            InputPort<int>("within_msec", 300, "max age of the 3D sighting"),
+            InputPort<int>("persist_msec", 300, "time beyond max_shift or tip_drop to fail")};
+  }
+
+ protected:
+  NodeStatus Check() override {
+    bool enabled = true;
+    double max_shift = 0, tip_drop = 0;
+    int sightings = 0, within = 0, persist = 0;
+    if (!GetInput("enabled", &enabled) || !GetInput("max_shift", &max_shift) ||
+        !GetInput("tip_drop", &tip_drop) || !GetInput("sightings", &sightings) ||
+        !GetInput("within_msec", &within) || !GetInput("persist_msec", &persist) ||
+        sightings < 1 || sightings > kMaxTrackSightings) {
+      return NodeStatus::kFailure;
+    }
+    if (!enabled) return NodeStatus::kSuccess;
+    if (ctx_->now_us - last_check_us_ > kResumeGapUs) Reset();  // a new reach
+    last_check_us_ = ctx_->now_us;
+    if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_) ||
+        ctx_->target_3d_us == last_sighting_us_) {
+      return NodeStatus::kSuccess;
+    }
+    last_sighting_us_ = ctx_->target_3d_us;
+    ring_[static_cast<std::size_t>(next_ % kMaxTrackSightings)] = ctx_->p_W_target;
+    ++next_;
+    if (next_ < sightings) return NodeStatus::kSuccess;
+    const std::array<double, 3> med = Median(sightings);
+    if (!has_reference_) {
+      reference_ = med;
+      base_correction_ = ctx_->grasp_correction;
+      has_reference_ = true;
+      return NodeStatus::kSuccess;
+    }
+    const double dx = med[0] - reference_[0], dy = med[1] - reference_[1];
+    const double drop = reference_[2] - med[2];
+    if (std::hypot(dx, dy) <= max_shift && drop <= tip_drop) {
+      ctx_->grasp_correction = {base_correction_[0] + dx, base_correction_[1] + dy};
+      beyond_since_us_ = -1;
+      return NodeStatus::kSuccess;
+    }
+    if (beyond_since_us_ < 0) beyond_since_us_ = ctx_->target_3d_us;
+    if (ctx_->target_3d_us - beyond_since_us_ < int64_t{persist} * 1000) {
+      return NodeStatus::kSuccess;
+    }
+    return NodeStatus::kFailure;
+  }
+
+ private:
+  static constexpr int64_t kResumeGapUs = 200000;
+  void Reset() {
+    next_ = 0;
+    has_reference_ = false;
+    beyond_since_us_ = -1;
+    last_sighting_us_ = -1;
+  }
+  // Per-axis median of the latest n sightings (n odd or even: the upper middle).
+  std::array<double, 3> Median(int n) {
+    std::array<double, 3> m{};
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      for (int i = 0; i < n; ++i) {
+        const int k = (next_ - 1 - i) % kMaxTrackSightings;
+        scratch_[static_cast<std::size_t>(i)] = ring_[static_cast<std::size_t>(k)][axis];
+      }
+      std::nth_element(scratch_.begin(), scratch_.begin() + n / 2, scratch_.begin() + n);
+      m[axis] = scratch_[static_cast<std::size_t>(n / 2)];
+    }
+    return m;
+  }
+
+  SagContext* ctx_;
+  std::array<std::array<double, 3>, kMaxTrackSightings> ring_{};
+  std::array<double, kMaxTrackSightings> scratch_{};
+  int next_ = 0;  // sightings pushed in this reach
+  bool has_reference_ = false;
+  std::array<double, 3> reference_{};
+  std::array<double, 2> base_correction_{};
+  int64_t beyond_since_us_ = -1;
+  int64_t last_sighting_us_ = -1;
   int64_t last_check_us_ = -1;
 };
 
@@ -788,6 +892,7 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   factory->Register<RequestGrasps>("RequestGrasps", ctx);
   factory->Register<NextGraspCandidate>("NextGraspCandidate", ctx);
   factory->Register<SearchSides>("SearchSides", ctx);
+  factory->Register<TrackTarget>("TrackTarget", ctx);
   factory->Register<StepBack>("StepBack", ctx);
   factory->Register<PhaseNode>("Phase", ctx);
 }

@@ -142,6 +142,13 @@ bool SagSupervisor::Init(const SagOptions& options, std::string_view xml, const 
   set_int("still_msec", ms(options.still_window_s));
   set_int("still_timeout_msec", ms(options.still_timeout_s));
   set_double("still_max_offset", options.still_max_offset);
+  auto set_bool = [&](const char* key, bool v) {
+    if (bb.Find(key) && !bb.Set<bool>(key, v)) ok = false, bad = key;
+  };
+  set_bool("reach_correction", options.reach_correction);
+  set_double("reach_max_shift", options.reach_max_shift);
+  set_double("reach_tip_drop", options.reach_tip_drop);
+  set_int("reach_track_sightings", options.reach_track_sightings);
   if (!ok) {
     if (error)
       *error = source + ": blackboard entry '" + bad + "' has the wrong type for its option";

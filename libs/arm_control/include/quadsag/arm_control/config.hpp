@@ -102,6 +102,9 @@ struct ArmControlConfig {
   double pregrasp_max_wait = 2.0;                // s
   // m: a command grasp that moved more than this restarts the path from the tool's pose.
   double grasp_restart_distance = 1e-6;
+  // m: a command grasp moved by at most this, in position only, shifts the path instead (the
+  // supervisor's closed-loop reach corrects the target by up to 2 cm while the hand moves).
+  double grasp_shift_distance = 0.03;
 
   // ---- base reference generators
   double maintain_kp = 1.0;          // 1/s, position and yaw hold
@@ -198,6 +201,7 @@ void ArmControlConfig::Serialize(A* a) {
                    Bounds{1e-4, 1.0});
   a->VisitOptional("pregrasp_max_wait", &pregrasp_max_wait, Bounds{0.0, 30.0});
   a->VisitOptional("grasp_restart_distance", &grasp_restart_distance, Bounds{0.0, 0.1});
+  a->VisitOptional("grasp_shift_distance", &grasp_shift_distance, Bounds{0.0, 0.2});
   a->VisitOptional("maintain_kp", &maintain_kp, Bounds{0.0, 20.0});
   a->VisitOptional("yaw_kp", &yaw_kp, Bounds{0.0, 20.0});
   a->VisitOptional("max_yaw_rate", &max_yaw_rate, Bounds{0.0, 3.0});

@@ -140,6 +140,12 @@ class GraspPoseGenerator {
     final_speed_fraction_ = final_speed_fraction;
     rise_first_ = rise_first;
   }
+  // Moves the pre-grasp and the grasp by delta (W), keeping the progress along the path: the
+  // closed-loop reach's correction of a target that moved a little.
+  void Shift(const Eigen::Vector3d& delta) {
+    pregrasp_ += delta;
+    grasp_.translation() += delta;
+  }
   // Advances along the path (speed m/s) and returns the desired tool-centre pose in W and its
   // linear velocity.
   Eigen::Isometry3d Step(double speed, double dt, Eigen::Vector3d* v_W_des);

@@ -24,6 +24,8 @@ enum class Side : int8_t { kRight = -1, kLeft = 1 };
 enum class Phase : int8_t { kSearch, kApproach, kGrasp, kDone, kFailed };
 const char* ToString(Phase p);  // "search", "approach", "grasp", "done", "failed"
 
+inline constexpr int kMaxTrackSightings = 16;
+
 struct SagOptions {
   std::string target_class = "ball";   // searched and approached
   std::string grasp_class;             // detected for the grasp; empty: target_class
@@ -66,6 +68,15 @@ struct SagOptions {
   double still_window_s = 0.6;
   double still_timeout_s = 8.0;
   double still_max_offset = 0.25;
+  // Closed-loop reach: from the pre-grasp on, the median of the latest reach_track_sightings
+  // 3D sightings, relative to the first such median of the reach, shifts the reach target
+  // (horizontally) by up to reach_max_shift (m). A shift beyond it, or a centroid dropped by
+  // more than reach_tip_drop (m: a bottle tipping over), kept target_moved_persist_s, aborts the
+  // reach: the attempt fails and the next one looks again from above and re-plans.
+  bool reach_correction = true;
+  double reach_max_shift = 0.02;
+  double reach_tip_drop = 0.04;
+  int reach_track_sightings = 5;
 
   template <class A>
   void Serialize(A* a) {
@@ -92,6 +103,11 @@ struct SagOptions {
     a->VisitOptional("still_window_s", &still_window_s, config::Bounds{0.0, 10.0});
     a->VisitOptional("still_timeout_s", &still_timeout_s, config::Bounds{0.1, 60.0});
     a->VisitOptional("still_max_offset", &still_max_offset, config::Bounds{0.01, 5.0});
+    a->VisitOptional("reach_correction", &reach_correction);
+    a->VisitOptional("reach_max_shift", &reach_max_shift, config::Bounds{0.0, 0.2});
+    a->VisitOptional("reach_tip_drop", &reach_tip_drop, config::Bounds{0.005, 1.0});
+    a->VisitOptional("reach_track_sightings", &reach_track_sightings,
+                     config::Bounds{1, kMaxTrackSightings});
   }
   bool IsValid(std::string* error) const;
 };
@@ -153,6 +169,9 @@ struct SagContext {
   // for its pre-grasp; kept when no new one is near it); none if no candidate was selected then.
   bool has_replaced_grasp = false;
   grasp_t replaced_grasp{};
+  // Closed-loop reach: the horizontal shift (x, y) added to the selected grasp's tool centre
+  // and pre-grasp in every command that carries it (TrackTarget); zero when one is selected.
+  std::array<double, 2> grasp_correction{};
   // Outputs under construction.
   SagOutputs* out = nullptr;
   Phase phase = Phase::kSearch;
