@@ -10,30 +10,42 @@ namespace {
 using Cmd = sag_command_t;
 using Eigen::Vector3d;
 using model::ArmFrame;
-using GraspPoseUnitTest = testing::UnitSim;
+class GraspPoseUnitTest : public testing::UnitSim {
+ protected:
+  // Commands a grasp `grasp_ahead` m ahead of the tool along its approach axis (tool z), the
+  // pre-grasp `pre_ahead` m ahead, the hand turned as it is now.
+  void CommandGraspAhead(double grasp_ahead, double pre_ahead) {
+    const Eigen::Isometry3d X_W_tool = X_WA() * tick_.kin.pose(ArmFrame::kToolCentre);
+    R_tool_ = X_W_tool.linear();
+    Eigen::Matrix3d R_WG;
+    R_WG.col(0) = R_tool_.col(2);  // approach
+    R_WG.col(1) = R_tool_.col(0);  // closing
+    R_WG.col(2) = R_tool_.col(1);
+    ASSERT_TRUE(ToolRotationFromGrasp(R_WG).isApprox(R_tool_, 1e-12));
+    p_grasp_ = X_W_tool.translation() + grasp_ahead * R_tool_.col(2);
+    const Vector3d p_pre = X_W_tool.translation() + pre_ahead * R_tool_.col(2);
+    const Eigen::Quaterniond quat(R_WG);
+    sag_.has_grasp = true;
+    sag_.grasp.quat_WG[0] = quat.w();
+    sag_.grasp.quat_WG[1] = quat.x();
+    sag_.grasp.quat_WG[2] = quat.y();
+    sag_.grasp.quat_WG[3] = quat.z();
+    for (int i = 0; i < 3; ++i) {
+      sag_.grasp.p_W_tcp[i] = p_grasp_[i];
+      sag_.grasp.p_W_pregrasp[i] = p_pre[i];
+    }
+  }
+  Eigen::Isometry3d X_WA() const { return X_WB_ * arm_->X_BA(); }
+
+  Eigen::Matrix3d R_tool_ = Eigen::Matrix3d::Identity();
+  Vector3d p_grasp_ = Vector3d::Zero();
+};
 
 TEST_F(GraspPoseUnitTest, ToolReachesTheGraspAlongTheApproach) {
-  const Eigen::Isometry3d X_WA = X_WB_ * arm_->X_BA();
-  const Eigen::Isometry3d X_W_tool = X_WA * tick_.kin.pose(ArmFrame::kToolCentre);
-  // A grasp 8 cm ahead of the tool along its approach axis (tool z), hand turned as it is.
-  const Eigen::Matrix3d R_tool = X_W_tool.linear();
-  Eigen::Matrix3d R_WG;
-  R_WG.col(0) = R_tool.col(2);  // approach
-  R_WG.col(1) = R_tool.col(0);  // closing
-  R_WG.col(2) = R_tool.col(1);
-  ASSERT_TRUE(ToolRotationFromGrasp(R_WG).isApprox(R_tool, 1e-12));
-  const Vector3d p_grasp = X_W_tool.translation() + 0.08 * R_tool.col(2);
-  const Vector3d p_pre = X_W_tool.translation() + 0.03 * R_tool.col(2);
-  const Eigen::Quaterniond quat(R_WG);
-  sag_.has_grasp = true;
-  sag_.grasp.quat_WG[0] = quat.w();
-  sag_.grasp.quat_WG[1] = quat.x();
-  sag_.grasp.quat_WG[2] = quat.y();
-  sag_.grasp.quat_WG[3] = quat.z();
-  for (int i = 0; i < 3; ++i) {
-    sag_.grasp.p_W_tcp[i] = p_grasp[i];
-    sag_.grasp.p_W_pregrasp[i] = p_pre[i];
-  }
+  const Eigen::Isometry3d X_WA = this->X_WA();
+  CommandGraspAhead(0.08, 0.03);
+  const Vector3d p_grasp = p_grasp_;
+  const Eigen::Matrix3d R_tool = R_tool_;
   GraspPoseUnit unit(config_);
   Begin(unit, true, true);
   Tick(unit, true, true);
@@ -54,25 +66,9 @@ TEST_F(GraspPoseUnitTest, ToolReachesTheGraspAlongTheApproach) {
 // by up to 2 cm: the path shifts with it and keeps its progress (no restart back through the
 // pre-grasp), and the tool ends at the shifted grasp.
 TEST_F(GraspPoseUnitTest, AShiftedGraspShiftsThePathWithoutARestart) {
-  const Eigen::Isometry3d X_WA = X_WB_ * arm_->X_BA();
-  const Eigen::Isometry3d X_W_tool = X_WA * tick_.kin.pose(ArmFrame::kToolCentre);
-  const Eigen::Matrix3d R_tool = X_W_tool.linear();
-  Eigen::Matrix3d R_WG;
-  R_WG.col(0) = R_tool.col(2);
-  R_WG.col(1) = R_tool.col(0);
-  R_WG.col(2) = R_tool.col(1);
-  const Eigen::Quaterniond quat(R_WG);
-  sag_.has_grasp = true;
-  sag_.grasp.quat_WG[0] = quat.w();
-  sag_.grasp.quat_WG[1] = quat.x();
-  sag_.grasp.quat_WG[2] = quat.y();
-  sag_.grasp.quat_WG[3] = quat.z();
-  const Vector3d p_grasp = X_W_tool.translation() + 0.08 * R_tool.col(2);
-  const Vector3d p_pre = X_W_tool.translation() + 0.03 * R_tool.col(2);
-  for (int i = 0; i < 3; ++i) {
-    sag_.grasp.p_W_tcp[i] = p_grasp[i];
-    sag_.grasp.p_W_pregrasp[i] = p_pre[i];
-  }
+  const Eigen::Isometry3d X_WA = this->X_WA();
+  CommandGraspAhead(0.08, 0.03);
+  const Vector3d p_grasp = p_grasp_;
   GraspPoseUnit unit(config_);
   Begin(unit, true, true);
   for (int i = 0; i < 2000 && !unit.generator().at_pregrasp(); ++i) Tick(unit, true, true);

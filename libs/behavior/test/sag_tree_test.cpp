@@ -70,7 +70,7 @@ struct FakeArmController {
     st.p_W_ee[1] = 0.10;
     st.p_W_ee[2] = 0.50;
   }
-  std::vector<bool> holds;       // per close: does the gripper close on the object?
+  std::vector<bool> holds;  // per close: does the gripper close on the object?
   int closes = 0;
   int close_steps = 0;
 
@@ -545,8 +545,8 @@ TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
   SeeAt(grasp_at[0] + along + 0.06, grasp_at[1] + 0.04, grasp_at[2]);  // 7.2 cm: it moved
   // Back to the search once it stayed there target_moved_persist_s (0.3 s, 15 ticks).
   int ticks = 0;
-  ASSERT_TRUE(StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; },
-                        50));
+  ASSERT_TRUE(
+      StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; }, 50));
   EXPECT_GE(ticks, 15);
   EXPECT_LE(ticks, 17);
   EXPECT_EQ(log.back().find("MOVE_FORWARD_GRASP"), std::string::npos);
@@ -578,7 +578,9 @@ TEST_F(SagTreeTest, GraspsAreRequestedOnlyOnceTheTargetIsStill) {
     const SagOutputs& o = StepOnce();
     ASSERT_FALSE(o.has_grasp_request) << "requested while it slid, tick " << i;
     ASSERT_EQ(o.phase, Phase::kGrasp);
-    EXPECT_EQ(o.command.arm_units, int32_t{Cmd::ARM_WRIST_POSITION} | int32_t{Cmd::ARM_VISUAL_SERVOING}) << i;
+    EXPECT_EQ(o.command.arm_units,
+              int32_t{Cmd::ARM_WRIST_POSITION} | int32_t{Cmd::ARM_VISUAL_SERVOING})
+        << i;
   }
   int ticks = 0;
   ASSERT_TRUE(StepUntil([&](const SagOutputs& o) { return ++ticks, o.has_grasp_request; }, 100));
@@ -629,8 +631,8 @@ TEST_F(SagTreeTest, MovedCheckStartsAboveTheObjectAndCoversTheReach) {
   // Pushed 8 cm (relative to the view from above) during the reach, and it stays there.
   SeeAt(grasp_at[0] + 0.086 + 0.08, grasp_at[1] + 0.047, grasp_at[2]);
   int ticks = 0;
-  ASSERT_TRUE(StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; },
-                        50));
+  ASSERT_TRUE(
+      StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; }, 50));
   EXPECT_GE(ticks, 15);
   EXPECT_LE(ticks, 17);
   EXPECT_EQ(arm.closes, 0);
@@ -667,7 +669,9 @@ TEST_F(SagTreeTest, TheReachFollowsASmallMoveAndAbortsOnALargerOne) {
   SeeAt(x + 0.03, y, z);
   int ticks = 0;
   ASSERT_TRUE(StepUntil(
-      [&](const SagOutputs& o) { return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0; },
+      [&](const SagOutputs& o) {
+        return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0;
+      },
       60));
   EXPECT_GE(ticks, 3 + 15);
   EXPECT_LE(ticks, 3 + 17);

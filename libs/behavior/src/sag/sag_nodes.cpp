@@ -274,8 +274,8 @@ class TrackTarget : public ConditionNode {
     int sightings = 0, within = 0, persist = 0;
     if (!GetInput("enabled", &enabled) || !GetInput("max_shift", &max_shift) ||
         !GetInput("tip_drop", &tip_drop) || !GetInput("sightings", &sightings) ||
-        !GetInput("within_msec", &within) || !GetInput("persist_msec", &persist) ||
-        sightings < 1 || sightings > kMaxTrackSightings) {
+        !GetInput("within_msec", &within) || !GetInput("persist_msec", &persist) || sightings < 1 ||
+        sightings > kMaxTrackSightings) {
       return NodeStatus::kFailure;
     }
     if (!enabled) return NodeStatus::kSuccess;
@@ -404,8 +404,7 @@ class WaitUntilStill : public StatefulActionNode {
  protected:
   NodeStatus OnStart() override {
     if (!GetInput("tolerance", &tolerance_) || !GetInput("msec", &msec_) ||
-        !GetInput("max_offset", &max_offset_) || tolerance_ <= 0 || msec_ < 0 ||
-        max_offset_ <= 0)
+        !GetInput("max_offset", &max_offset_) || tolerance_ <= 0 || msec_ < 0 || max_offset_ <= 0)
       return NodeStatus::kFailure;
     has_reference_ = false;
     last_used_us_ = -1;
