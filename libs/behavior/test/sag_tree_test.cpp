@@ -645,6 +645,7 @@ TEST_F(SagTreeTest, MovedCheckStartsAboveTheObjectAndCoversTheReach) {
 // the reach aborts before the fingers close: the attempt fails, and the next one looks again
 // from above and requests new grasps (no re-approach: a 3 cm move is not target_moved).
 TEST_F(SagTreeTest, TheReachFollowsASmallMoveAndAbortsOnALargerOne) {
+  options.reach_correction = true;
   Create();
   arm.object_visible = true;
   const double x = grasp_at[0], y = grasp_at[1], z = grasp_at[2];
@@ -693,6 +694,7 @@ TEST_F(SagTreeTest, TheReachFollowsASmallMoveAndAbortsOnALargerOne) {
 // A standing object whose centroid drops by more than reach_tip_drop (4 cm) during the reach
 // has tipped over: the reach aborts and the next attempt looks again (a lying grasp).
 TEST_F(SagTreeTest, AnObjectTippedDuringTheReachAbortsIt) {
+  options.reach_correction = true;
   Create();
   arm.object_visible = true;
   SeeAt(grasp_at[0], grasp_at[1], 0.10);
@@ -709,7 +711,8 @@ TEST_F(SagTreeTest, AnObjectTippedDuringTheReachAbortsIt) {
   EXPECT_EQ(grasp_requests, before + 2) << "fresh requests from the view above and close";
 }
 
-// Switched off (reach_correction: false) the reach target is the candidate's, whatever is seen.
+// Switched off (reach_correction: false, the default) the reach target is the candidate's,
+// whatever is seen.
 TEST_F(SagTreeTest, WithoutReachCorrectionTheCandidateIsReachedAsPlanned) {
   options.reach_correction = false;
   Create();

@@ -73,7 +73,11 @@ struct SagOptions {
   // (horizontally) by up to reach_max_shift (m). A shift beyond it, or a centroid dropped by
   // more than reach_tip_drop (m: a bottle tipping over), kept target_moved_persist_s, aborts the
   // reach: the attempt fails and the next one looks again from above and re-plans.
-  bool reach_correction = true;
+  // Off by default: the wrist camera's centroid of a still object drifts by 2 cm and more as
+  // the hand turns and rises towards the pre-grasp (a box in sag_0002: 1.7 cm in 0.35 s), so on
+  // the detector's centroids the loop aborted sound reaches; on 32 benchmark draws in-process,
+  // 15 grasped with it against 31 without. It needs a view-independent object position.
+  bool reach_correction = false;
   double reach_max_shift = 0.02;
   double reach_tip_drop = 0.04;
   int reach_track_sightings = 5;
