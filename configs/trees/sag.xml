@@ -9,7 +9,7 @@
   (reobserve_timeout_s), hold_verify_msec (hold_verify_s), close_view_shift
   (close_view_max_shift), still_tolerance, still_msec (still_window_s), still_timeout_msec
   (still_timeout_s), still_max_offset, reach_correction, reach_max_shift, reach_tip_drop,
-  reach_track_sightings. The subtrees share the main blackboard (_autoremap).
+  reach_track_sightings, reach_stall_msec (reach_stall_s). The subtrees share the main blackboard (_autoremap).
 -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
   <BehaviorTree ID="SAG">
@@ -186,10 +186,11 @@
                     <AdjustPitch name="AdjustPitchCloseView"/>
                   </Sequence>
                 </ForceSuccess>
-                <!-- A candidate the arm cannot reach in time is given up (and the view renewed).
-                     Closed loop: fresh sightings shift the reach target by up to
-                     reach_max_shift; an object that moved farther or tipped fails the attempt,
-                     and the next one looks again and re-plans. -->
+                <!-- A candidate the arm cannot reach in time, or a hand stalled for
+                     reach_stall_msec (against the object's rim, at a joint limit), is given up
+                     and the view renewed. Closed loop (reach_correction): fresh sightings shift
+                     the reach target by up to reach_max_shift; an object that moved farther or
+                     tipped fails the attempt, and the next one looks again and re-plans. -->
                 <Timeout name="ReachTimeout" msec="12000">
                   <ReactiveSequence name="ClosedLoopReach">
                     <TrackTarget name="CorrectReach" enabled="{reach_correction}"
@@ -197,6 +198,8 @@
                                  sightings="{reach_track_sightings}"
                                  within_msec="{detect_max_age_msec}"
                                  persist_msec="{moved_persist_msec}"/>
+                    <ReachProgressing name="NotStalled" min_motion="0.01"
+                                      msec="{reach_stall_msec}"/>
                     <ReachGrasp/>
                   </ReactiveSequence>
                 </Timeout>
@@ -274,6 +277,10 @@
       <input_port name="sightings" type="int" default="5">median over this many latest sightings</input_port>
       <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
       <input_port name="persist_msec" type="int" default="300">time beyond max_shift or tip_drop to fail</input_port>
+    </Condition>
+    <Condition ID="ReachProgressing">
+      <input_port name="min_motion" type="double" default="0.01">m the end-effector must move per window</input_port>
+      <input_port name="msec" type="int" default="3000">the window; &lt;= 0: never fails</input_port>
     </Condition>
     <Action ID="NoteTargetAtGrasp"/>
     <Decorator ID="HoldPlacement"/>

@@ -729,6 +729,32 @@ TEST_F(SagTreeTest, WithoutReachCorrectionTheCandidateIsReachedAsPlanned) {
   }
 }
 
+// A hand that stopped short of the grasp (on the object's rim, a joint at its limit: the
+// end-effector within 1 cm for reach_stall_s, 3 s) gives the reach up long before the 12 s
+// reach timeout; the next attempt looks again from above. A slow hand that still moves does not.
+TEST_F(SagTreeTest, AStalledReachIsGivenUpAfterTheStallWindow) {
+  Create();
+  arm.object_visible = true;
+  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
+  arm.blocked = {Cmd::ARM_GRASP_POSE};
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+  // Slow but moving: 1.5 cm per second for 5 s.
+  for (int i = 0; i < 250; ++i) {
+    arm.st.p_W_ee[0] += 0.0003;
+    ASSERT_EQ(StepOnce().command.arm_units, int32_t{Cmd::ARM_GRASP_POSE}) << i;
+  }
+  // Stalled: given up 3 s (150 ticks) after it last moved 1 cm.
+  int ticks = 0;
+  ASSERT_TRUE(StepUntil(
+      [&](const SagOutputs& o) { return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0; },
+      600));
+  EXPECT_GE(ticks, 150 - 35);  // the anchor is up to 1 cm (33 ticks) behind
+  EXPECT_LE(ticks, 151);
+  EXPECT_EQ(arm.closes, 0);
+  EXPECT_EQ(log.back(), "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21")
+      << "re-observing from above the last grasp";
+}
+
 // A slip during the held lift fails the attempt (not done): the robot looks again and
 // grasps anew. Without a slip the lift is held hold_verify_s before done.
 TEST_F(SagTreeTest, DropDuringHoldFailsTheAttempt) {

@@ -344,6 +344,48 @@ class TrackTarget : public ConditionNode {
   int64_t last_check_us_ = -1;
 };
 
+// Beside ReachGrasp: fails when the end-effector has moved less than `min_motion` for `msec`
+// (robot time) while the reach is not done: the hand stopped against the object's rim or at a
+// joint limit. Without it such a reach burned the whole reach timeout (12 s) pressing on the
+// object; failing early starts the next attempt from a fresh view. The pre-grasp wait (at most
+// pregrasp_max_wait, 2 s) is shorter than the window.
+class ReachProgressing : public ConditionNode {
+ public:
+  ReachProgressing(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
+  static PortList ProvidedPorts() {
+    return {InputPort<double>("min_motion", 0.01, "m the end-effector must move per window"),
+            InputPort<int>("msec", 3000, "the window; <= 0: never fails")};
+  }
+
+ protected:
+  NodeStatus Check() override {
+    double min_motion = 0;
+    int msec = 0;
+    if (!GetInput("min_motion", &min_motion) || !GetInput("msec", &msec)) {
+      return NodeStatus::kFailure;
+    }
+    if (ctx_->now_us - last_check_us_ > kResumeGapUs) anchor_us_ = -1;  // a new reach
+    last_check_us_ = ctx_->now_us;
+    if (msec <= 0 || !ctx_->has_arm_status) return NodeStatus::kSuccess;
+    const double* p = ctx_->arm_status.p_W_ee;
+    if (anchor_us_ < 0 || std::hypot(p[0] - anchor_[0], p[1] - anchor_[1], p[2] - anchor_[2]) >
+                              min_motion) {
+      anchor_ = {p[0], p[1], p[2]};
+      anchor_us_ = ctx_->now_us;
+      return NodeStatus::kSuccess;
+    }
+    return ctx_->now_us - anchor_us_ < int64_t{msec} * 1000 ? NodeStatus::kSuccess
+                                                            : NodeStatus::kFailure;
+  }
+
+ private:
+  static constexpr int64_t kResumeGapUs = 200000;
+  SagContext* ctx_;
+  std::array<double, 3> anchor_{};
+  int64_t anchor_us_ = -1;
+  int64_t last_check_us_ = -1;
+};
+
 // Takes TargetNearGrasp's reference anew from the latest fresh sighting: once the wrist camera
 // is above the object, whose centroid (a lying bottle's by 10 cm) differs from the far view's.
 // SUCCESS also without a sighting (the reference stays).
@@ -892,6 +934,7 @@ void RegisterSagNodes(NodeFactory* factory, SagContext* ctx) {
   factory->Register<NextGraspCandidate>("NextGraspCandidate", ctx);
   factory->Register<SearchSides>("SearchSides", ctx);
   factory->Register<TrackTarget>("TrackTarget", ctx);
+  factory->Register<ReachProgressing>("ReachProgressing", ctx);
   factory->Register<StepBack>("StepBack", ctx);
   factory->Register<PhaseNode>("Phase", ctx);
 }

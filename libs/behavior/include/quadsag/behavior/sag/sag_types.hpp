@@ -81,6 +81,9 @@ struct SagOptions {
   double reach_max_shift = 0.02;
   double reach_tip_drop = 0.04;
   int reach_track_sightings = 5;
+  // s: a reach whose end-effector moved less than 1 cm for this long has stalled (the fingers on
+  // the object's rim, a joint at its limit: sag_0012, sag_0142) and is given up. 0: never.
+  double reach_stall_s = 3.0;
 
   template <class A>
   void Serialize(A* a) {
@@ -110,6 +113,7 @@ struct SagOptions {
     a->VisitOptional("reach_correction", &reach_correction);
     a->VisitOptional("reach_max_shift", &reach_max_shift, config::Bounds{0.0, 0.2});
     a->VisitOptional("reach_tip_drop", &reach_tip_drop, config::Bounds{0.005, 1.0});
+    a->VisitOptional("reach_stall_s", &reach_stall_s, config::Bounds{0.0, 60.0});
     a->VisitOptional("reach_track_sightings", &reach_track_sightings,
                      config::Bounds{1, kMaxTrackSightings});
   }
