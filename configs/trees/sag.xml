@@ -9,7 +9,8 @@
   (reobserve_timeout_s), hold_verify_msec (hold_verify_s), close_view_shift
   (close_view_max_shift), still_tolerance, still_msec (still_window_s), still_timeout_msec
   (still_timeout_s), still_max_offset, reach_correction, reach_max_shift, reach_tip_drop,
-  reach_track_sightings, reach_stall_msec (reach_stall_s). The subtrees share the main blackboard (_autoremap).
+  reach_track_sightings, reach_from_pregrasp (reach_track_from_pregrasp), reach_stall_msec
+  (reach_stall_s). The subtrees share the main blackboard (_autoremap).
 -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
   <BehaviorTree ID="SAG">
@@ -197,7 +198,8 @@
                                  max_shift="{reach_max_shift}" tip_drop="{reach_tip_drop}"
                                  sightings="{reach_track_sightings}"
                                  within_msec="{detect_max_age_msec}"
-                                 persist_msec="{moved_persist_msec}"/>
+                                 persist_msec="{moved_persist_msec}"
+                                 from_pregrasp="{reach_from_pregrasp}"/>
                     <ReachProgressing name="NotStalled" min_motion="0.01"
                                       msec="{reach_stall_msec}"/>
                     <ReachGrasp/>
@@ -277,6 +279,7 @@
       <input_port name="sightings" type="int" default="5">median over this many latest sightings</input_port>
       <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
       <input_port name="persist_msec" type="int" default="300">time beyond max_shift or tip_drop to fail</input_port>
+      <input_port name="from_pregrasp" type="double" default="0">m; &gt; 0: tracking starts with the hand this close to the pre-grasp</input_port>
     </Condition>
     <Condition ID="ReachProgressing">
       <input_port name="min_motion" type="double" default="0.01">m the end-effector must move per window</input_port>

@@ -646,6 +646,7 @@ TEST_F(SagTreeTest, MovedCheckStartsAboveTheObjectAndCoversTheReach) {
 // from above and requests new grasps (no re-approach: a 3 cm move is not target_moved).
 TEST_F(SagTreeTest, TheReachFollowsASmallMoveAndAbortsOnALargerOne) {
   options.reach_correction = true;
+  options.reach_track_from_pregrasp = 0;  // from the start of the reach
   Create();
   arm.object_visible = true;
   const double x = grasp_at[0], y = grasp_at[1], z = grasp_at[2];
@@ -695,6 +696,7 @@ TEST_F(SagTreeTest, TheReachFollowsASmallMoveAndAbortsOnALargerOne) {
 // has tipped over: the reach aborts and the next attempt looks again (a lying grasp).
 TEST_F(SagTreeTest, AnObjectTippedDuringTheReachAbortsIt) {
   options.reach_correction = true;
+  options.reach_track_from_pregrasp = 0;
   Create();
   arm.object_visible = true;
   SeeAt(grasp_at[0], grasp_at[1], 0.10);
@@ -709,6 +711,37 @@ TEST_F(SagTreeTest, AnObjectTippedDuringTheReachAbortsIt) {
   arm.blocked.clear();
   ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#41"));
   EXPECT_EQ(grasp_requests, before + 2) << "fresh requests from the view above and close";
+}
+
+// With reach_track_from_pregrasp (3 cm) the tracking starts only once the end-effector is at
+// its pose for the pre-grasp (the tool centre 0.12 m ahead of it along the approach, +x for the
+// fake grasps): a drift of the centroid on the way there shifts nothing and aborts nothing.
+TEST_F(SagTreeTest, TheReachIsTrackedFromThePreGraspOn) {
+  options.reach_correction = true;
+  options.reach_track_from_pregrasp = 0.03;
+  Create();
+  arm.object_visible = true;
+  const double x = grasp_at[0], y = grasp_at[1], z = grasp_at[2];
+  SeeAt(x, y, z);
+  arm.blocked = {Cmd::ARM_GRASP_POSE};
+  ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
+  // On the way (the hand far from the pre-grasp): a 5 cm drift changes nothing for 1 s.
+  SeeAt(x + 0.05, y, z);
+  for (int i = 0; i < 50; ++i) {
+    const SagOutputs& o = StepOnce();
+    ASSERT_EQ(o.command.arm_units, int32_t{Cmd::ARM_GRASP_POSE}) << i;
+    ASSERT_DOUBLE_EQ(o.command.grasp.p_W_tcp[0], x) << i;
+  }
+  // At the pre-grasp (the first candidate: 10 cm above the grasp): the reference is taken
+  // there, and a 1 cm move from it is followed.
+  arm.st.p_W_ee[0] = x - 0.12;
+  arm.st.p_W_ee[1] = y;
+  arm.st.p_W_ee[2] = z + 0.10;
+  for (int i = 0; i < 10; ++i) StepOnce();
+  EXPECT_DOUBLE_EQ(StepOnce().command.grasp.p_W_tcp[0], x);
+  SeeAt(x + 0.06, y, z);
+  for (int i = 0; i < 5; ++i) StepOnce();
+  EXPECT_NEAR(StepOnce().command.grasp.p_W_tcp[0], x + 0.01, 1e-12);
 }
 
 // Switched off (reach_correction: false, the default) the reach target is the candidate's,

@@ -1,5 +1,6 @@
 #include "quadsag/behavior/sag/sag_nodes.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -264,25 +265,34 @@ class TrackTarget : public ConditionNode {
             InputPort<double>("tip_drop", 0.04, "m, a centroid this much lower: tipped"),
             InputPort<int>("sightings", 5, "median over this many latest sightings"),
             InputPort<int>("within_msec", 300, "max age of the 3D sighting"),
-            InputPort<int>("persist_msec", 300, "time beyond max_shift or tip_drop to fail")};
+            InputPort<int>("persist_msec", 300, "time beyond max_shift or tip_drop to fail"),
+            InputPort<double>("from_pregrasp", 0.0,
+                              "m; > 0: tracking starts with the hand this close to the pre-grasp")};
   }
 
  protected:
   NodeStatus Check() override {
     bool enabled = true;
-    double max_shift = 0, tip_drop = 0;
+    double max_shift = 0, tip_drop = 0, from_pregrasp = 0;
     int sightings = 0, within = 0, persist = 0;
     if (!GetInput("enabled", &enabled) || !GetInput("max_shift", &max_shift) ||
         !GetInput("tip_drop", &tip_drop) || !GetInput("sightings", &sightings) ||
-        !GetInput("within_msec", &within) || !GetInput("persist_msec", &persist) || sightings < 1 ||
+        !GetInput("within_msec", &within) || !GetInput("persist_msec", &persist) ||
+        !GetInput("from_pregrasp", &from_pregrasp) || sightings < 1 ||
         sightings > kMaxTrackSightings) {
       return NodeStatus::kFailure;
     }
     if (!enabled) return NodeStatus::kSuccess;
     if (ctx_->now_us - last_check_us_ > kResumeGapUs) Reset();  // a new reach
     last_check_us_ = ctx_->now_us;
-    if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_) ||
-        ctx_->target_3d_us == last_sighting_us_) {
+    if (!HasGrasp(*ctx_)) return NodeStatus::kSuccess;
+    // From the pre-grasp on only: on the way there the hand turns and the view of the object
+    // changes most (the centroid of a still box drifted 2 cm).
+    if (from_pregrasp > 0 && !at_pregrasp_) {
+      if (!HandAtPregrasp(from_pregrasp)) return NodeStatus::kSuccess;
+      at_pregrasp_ = true;
+    }
+    if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || ctx_->target_3d_us == last_sighting_us_) {
       return NodeStatus::kSuccess;
     }
     last_sighting_us_ = ctx_->target_3d_us;
@@ -315,8 +325,24 @@ class TrackTarget : public ConditionNode {
   void Reset() {
     next_ = 0;
     has_reference_ = false;
+    at_pregrasp_ = false;
     beyond_since_us_ = -1;
     last_sighting_us_ = -1;
+  }
+  // The end-effector (ARM_STATUS.p_W_ee, the flange) within `within` of where it is with the
+  // tool centre at the commanded pre-grasp: tool_centre_offset behind it along the approach.
+  bool HandAtPregrasp(double within) const {
+    if (!ctx_->has_arm_status) return false;
+    const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
+    const Eigen::Quaterniond q(g.quat_WG[0], g.quat_WG[1], g.quat_WG[2], g.quat_WG[3]);
+    if (!(q.norm() > 0.5)) return false;
+    const Eigen::Vector3d approach = q.normalized().toRotationMatrix().col(0);
+    Eigen::Vector3d p_pre(g.p_W_pregrasp[0], g.p_W_pregrasp[1], g.p_W_pregrasp[2]);
+    p_pre.x() += ctx_->grasp_correction[0];
+    p_pre.y() += ctx_->grasp_correction[1];
+    const Eigen::Vector3d p_ee_at_pre = p_pre - ctx_->options.tool_centre_offset * approach;
+    const double* e = ctx_->arm_status.p_W_ee;
+    return (Eigen::Vector3d(e[0], e[1], e[2]) - p_ee_at_pre).norm() <= within;
   }
   // Per-axis median of the latest n sightings (n odd or even: the upper middle).
   std::array<double, 3> Median(int n) {
@@ -337,6 +363,7 @@ class TrackTarget : public ConditionNode {
   std::array<double, kMaxTrackSightings> scratch_{};
   int next_ = 0;  // sightings pushed in this reach
   bool has_reference_ = false;
+  bool at_pregrasp_ = false;
   std::array<double, 3> reference_{};
   std::array<double, 2> base_correction_{};
   int64_t beyond_since_us_ = -1;

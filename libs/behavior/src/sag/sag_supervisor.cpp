@@ -150,6 +150,7 @@ bool SagSupervisor::Init(const SagOptions& options, std::string_view xml, const 
   set_double("reach_tip_drop", options.reach_tip_drop);
   set_int("reach_track_sightings", options.reach_track_sightings);
   set_int("reach_stall_msec", ms(options.reach_stall_s));
+  set_double("reach_from_pregrasp", options.reach_track_from_pregrasp);
   if (!ok) {
     if (error)
       *error = source + ": blackboard entry '" + bad + "' has the wrong type for its option";

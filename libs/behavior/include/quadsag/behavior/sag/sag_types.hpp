@@ -81,6 +81,11 @@ struct SagOptions {
   double reach_max_shift = 0.02;
   double reach_tip_drop = 0.04;
   int reach_track_sightings = 5;
+  // m: tracking starts once the end-effector is this close to its pose at the pre-grasp
+  // (0: from the start of the reach). tool_centre_offset: the tool centre ahead of the
+  // end-effector frame along the approach (configs/robot/gripper.yaml).
+  double reach_track_from_pregrasp = 0.03;
+  double tool_centre_offset = 0.12;
   // s: a reach whose end-effector moved less than 1 cm for this long has stalled (the fingers on
   // the object's rim, a joint at its limit: sag_0012, sag_0142) and is given up. 0: never.
   double reach_stall_s = 3.0;
@@ -114,6 +119,9 @@ struct SagOptions {
     a->VisitOptional("reach_max_shift", &reach_max_shift, config::Bounds{0.0, 0.2});
     a->VisitOptional("reach_tip_drop", &reach_tip_drop, config::Bounds{0.005, 1.0});
     a->VisitOptional("reach_stall_s", &reach_stall_s, config::Bounds{0.0, 60.0});
+    a->VisitOptional("reach_track_from_pregrasp", &reach_track_from_pregrasp,
+                     config::Bounds{0.0, 0.5});
+    a->VisitOptional("tool_centre_offset", &tool_centre_offset, config::Bounds{0.0, 0.5});
     a->VisitOptional("reach_track_sightings", &reach_track_sightings,
                      config::Bounds{1, kMaxTrackSightings});
   }
