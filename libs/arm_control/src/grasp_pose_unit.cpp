@@ -45,15 +45,8 @@ void GraspPoseUnit::Step(const ArmContext& ctx, bool, bool, ArmUnitOutput& out) 
   } else if (moved.norm() > k.grasp_restart_distance) {
     Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
     X_WG.translation() = p_W_grasp;
-    X_WG.linear() =
-        ToolRotationFromGrasp(Eigen::Quaterniond(sag.grasp.quat_WG[0], sag.grasp.quat_WG[1],
-                                                 sag.grasp.quat_WG[2], sag.grasp.quat_WG[3])
-                                  .normalized()
-                                  .toRotationMatrix());
-    generator_.Start(X_W_tool,
-                     Eigen::Vector3d(sag.grasp.p_W_pregrasp[0], sag.grasp.p_W_pregrasp[1],
-                                     sag.grasp.p_W_pregrasp[2]),
-                     X_WG, /*settle_at_pregrasp=*/true);
+    X_WG.linear() = ToolRotationFromGrasp(q_WG.normalized().toRotationMatrix());
+    generator_.Start(X_W_tool, p_W_pregrasp, X_WG, /*settle_at_pregrasp=*/true);
     started_for_ = p_W_grasp;
     started_pregrasp_ = p_W_pregrasp;
     started_quat_ = q_WG;

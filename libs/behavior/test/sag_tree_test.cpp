@@ -779,7 +779,9 @@ TEST_F(SagTreeTest, AStalledReachIsGivenUpAfterTheStallWindow) {
   // Stalled: given up 3 s (150 ticks) after it last moved 1 cm.
   int ticks = 0;
   ASSERT_TRUE(StepUntil(
-      [&](const SagOutputs& o) { return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0; },
+      [&](const SagOutputs& o) {
+        return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0;
+      },
       600));
   EXPECT_GE(ticks, 150 - 35);  // the anchor is up to 1 cm (33 ticks) behind
   EXPECT_LE(ticks, 151);

@@ -395,8 +395,8 @@ class ReachProgressing : public ConditionNode {
     last_check_us_ = ctx_->now_us;
     if (msec <= 0 || !ctx_->has_arm_status) return NodeStatus::kSuccess;
     const double* p = ctx_->arm_status.p_W_ee;
-    if (anchor_us_ < 0 || std::hypot(p[0] - anchor_[0], p[1] - anchor_[1], p[2] - anchor_[2]) >
-                              min_motion) {
+    if (anchor_us_ < 0 ||
+        std::hypot(p[0] - anchor_[0], p[1] - anchor_[1], p[2] - anchor_[2]) > min_motion) {
       anchor_ = {p[0], p[1], p[2]};
       anchor_us_ = ctx_->now_us;
       return NodeStatus::kSuccess;

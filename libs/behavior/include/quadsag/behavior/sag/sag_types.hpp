@@ -76,7 +76,8 @@ struct SagOptions {
   // Off by default: the wrist camera's centroid of a still object drifts by 2 cm and more as
   // the hand turns and rises towards the pre-grasp (a box in sag_0002: 1.7 cm in 0.35 s), so on
   // the detector's centroids the loop aborted sound reaches; on 32 benchmark draws in-process,
-  // 15 grasped with it against 31 without. It needs a view-independent object position.
+  // 15 grasped with it against 31 without, and started only at the pre-grasp 39 of 46 against
+  // 44 of 46. It needs a view-independent object position.
   bool reach_correction = false;
   double reach_max_shift = 0.02;
   double reach_tip_drop = 0.04;
