@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/base_command_t.hpp"
@@ -203,6 +204,22 @@ class TargetVisible : public ConditionNode {
 // centre when the grasp was selected: the object moved away from the spot the grasp was
 // computed for. SUCCESS otherwise, also while the target is not seen (the close view loses
 // small objects) and without a selected grasp.
+// Condition nodes have no start or halt hook: one not ticked for a while (200 ms, ten ticks)
+// is checking anew (a new reach), not continuing its last check.
+class ResumeGap {
+ public:
+  // True on the first tick of a new activation.
+  bool Begins(int64_t now_us) {
+    const bool begins = now_us - last_us_ > kGapUs;
+    last_us_ = now_us;
+    return begins;
+  }
+
+ private:
+  static constexpr int64_t kGapUs = 200000;
+  int64_t last_us_ = std::numeric_limits<int64_t>::min() / 2;
+};
+
 class TargetNearGrasp : public ConditionNode {
  public:
   TargetNearGrasp(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
@@ -222,8 +239,7 @@ class TargetNearGrasp : public ConditionNode {
       return NodeStatus::kFailure;
     }
     // Not ticked for a while: a new check (a new reach), not the end of the last one.
-    if (ctx_->now_us - last_check_us_ > kResumeGapUs) far_since_us_ = -1;
-    last_check_us_ = ctx_->now_us;
+    if (gap_.Begins(ctx_->now_us)) far_since_us_ = -1;
     if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_)) {
       return NodeStatus::kSuccess;
     }
@@ -241,10 +257,9 @@ class TargetNearGrasp : public ConditionNode {
   }
 
  private:
-  static constexpr int64_t kResumeGapUs = 200000;
   SagContext* ctx_;
   int64_t far_since_us_ = -1;  // sighting time of the first of the far sightings in a row
-  int64_t last_check_us_ = -1;
+  ResumeGap gap_;
 };
 
 // The closed-loop reach (beside ReachGrasp in a ReactiveSequence). Each fresh 3D sighting goes
@@ -283,8 +298,7 @@ class TrackTarget : public ConditionNode {
       return NodeStatus::kFailure;
     }
     if (!enabled) return NodeStatus::kSuccess;
-    if (ctx_->now_us - last_check_us_ > kResumeGapUs) Reset();  // a new reach
-    last_check_us_ = ctx_->now_us;
+    if (gap_.Begins(ctx_->now_us)) Reset();  // a new reach
     if (!HasGrasp(*ctx_)) return NodeStatus::kSuccess;
     // From the pre-grasp on only: on the way there the hand turns and the view of the object
     // changes most (the centroid of a still box drifted 2 cm).
@@ -321,7 +335,6 @@ class TrackTarget : public ConditionNode {
   }
 
  private:
-  static constexpr int64_t kResumeGapUs = 200000;
   void Reset() {
     next_ = 0;
     has_reference_ = false;
@@ -368,7 +381,7 @@ class TrackTarget : public ConditionNode {
   std::array<double, 2> base_correction_{};
   int64_t beyond_since_us_ = -1;
   int64_t last_sighting_us_ = -1;
-  int64_t last_check_us_ = -1;
+  ResumeGap gap_;
 };
 
 // Beside ReachGrasp: fails when the end-effector has moved less than `min_motion` for `msec`
@@ -391,8 +404,7 @@ class ReachProgressing : public ConditionNode {
     if (!GetInput("min_motion", &min_motion) || !GetInput("msec", &msec)) {
       return NodeStatus::kFailure;
     }
-    if (ctx_->now_us - last_check_us_ > kResumeGapUs) anchor_us_ = -1;  // a new reach
-    last_check_us_ = ctx_->now_us;
+    if (gap_.Begins(ctx_->now_us)) anchor_us_ = -1;  // a new reach
     if (msec <= 0 || !ctx_->has_arm_status) return NodeStatus::kSuccess;
     const double* p = ctx_->arm_status.p_W_ee;
     if (anchor_us_ < 0 ||
@@ -406,11 +418,10 @@ class ReachProgressing : public ConditionNode {
   }
 
  private:
-  static constexpr int64_t kResumeGapUs = 200000;
   SagContext* ctx_;
   std::array<double, 3> anchor_{};
   int64_t anchor_us_ = -1;
-  int64_t last_check_us_ = -1;
+  ResumeGap gap_;
 };
 
 // Takes TargetNearGrasp's reference anew from the latest fresh sighting: once the wrist camera
