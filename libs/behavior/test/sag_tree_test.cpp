@@ -183,6 +183,14 @@ class SagTreeTest : public ::testing::Test {
     detections.has_target = arm.object_visible;
     detections.frames_since_seen = 0;
     detections.target_center_norm[0] = seen_on_right ? 0.2 : -0.2;
+    // One detection, the target; its box inside the 424x240 image or cut by its top edge.
+    detections.image_width = 424;
+    detections.image_height = 240;
+    detections.num_detections = 1;
+    detections.detections.resize(1);
+    detections.target_index = 0;
+    const double box_whole[4] = {180, 80, 240, 160}, box_cut[4] = {180, 0, 240, 30};
+    std::copy_n(cut_by_border ? box_cut : box_whole, 4, detections.detections[0].box);
     SagInputs in;
     in.arm_status = &arm.st;
     in.detections = &detections;
@@ -228,6 +236,7 @@ class SagTreeTest : public ::testing::Test {
   // Where the fake generator puts its grasps: 1.2 m ahead, on a 6 cm high object.
   double grasp_at[3] = {1.20, 0.10, 0.06};
   bool seen_on_right = false;
+  bool cut_by_border = false;  // the target's box touches the image's top edge
   int grasp_requests = 0;
   int64_t t = 1'000'000'000;
   long step_allocations = 0;
@@ -563,6 +572,30 @@ TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
   EXPECT_EQ(step_allocations, 0);
 }
 
+// A sliver of the object at the image's edge (its box cut by the border) gives a biased
+// centroid: such sightings, however far off, never end the attempt as "moved"; the same
+// position seen whole does.
+TEST_F(SagTreeTest, SightingsCutByTheImageBorderAreNotAMove) {
+  options.target_moved_tolerance = 0.07;
+  Create();
+  arm.object_visible = true;
+  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
+  arm.blocked = {Cmd::BASE_MOVE_FORWARD_GRASP << 16};
+  ASSERT_TRUE(StepUntilCommand(
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11"));
+  cut_by_border = true;
+  SeeAt(grasp_at[0] + 0.10, grasp_at[1] + 0.05, grasp_at[2]);  // 11 cm off
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  cut_by_border = false;
+  int ticks = 0;
+  ASSERT_TRUE(
+      StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; }, 50));
+  EXPECT_GE(ticks, 15);
+  EXPECT_LE(ticks, 17);
+  EXPECT_EQ(arm.closes, 0);
+  EXPECT_EQ(step_allocations, 0);
+}
+
 // Grasps are requested for a still object: a sliding one is watched (the camera servoing, the
 // base standing) until its sightings stay within 2 cm for 0.6 s; then the request goes out.
 TEST_F(SagTreeTest, GraspsAreRequestedOnlyOnceTheTargetIsStill) {
@@ -771,19 +804,27 @@ TEST_F(SagTreeTest, AStalledReachIsGivenUpAfterTheStallWindow) {
   SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
   arm.blocked = {Cmd::ARM_GRASP_POSE};
   ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
-  // Slow but moving: 1.5 cm per second for 5 s.
+  // grasp#21: the tool centre at grasp_at, approach along world x (identity orientation), the
+  // pre-grasp 10 cm above: the flange sits tool_centre_offset behind the tool centre.
+  const double back = options.tool_centre_offset;
+  arm.st.p_W_ee[0] = grasp_at[0] - back;
+  arm.st.p_W_ee[1] = grasp_at[1];
+  arm.st.p_W_ee[2] = grasp_at[2] + 0.10;
+  // Slow but coming closer to the grasp: 1.5 cm per second for 5 s.
   for (int i = 0; i < 250; ++i) {
-    arm.st.p_W_ee[0] += 0.0003;
+    arm.st.p_W_ee[2] -= 0.0003;
     ASSERT_EQ(StepOnce().command.arm_units, int32_t{Cmd::ARM_GRASP_POSE}) << i;
   }
-  // Stalled: given up 3 s (150 ticks) after it last moved 1 cm.
+  // Then creeping sideways along the rim at the same speed: moving, but no closer to either
+  // goal; given up 3 s (150 ticks) after it last came 1 cm closer.
   int ticks = 0;
   ASSERT_TRUE(StepUntil(
       [&](const SagOutputs& o) {
+        arm.st.p_W_ee[1] += 0.0003;
         return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0;
       },
       600));
-  EXPECT_GE(ticks, 150 - 35);  // the anchor is up to 1 cm (33 ticks) behind
+  EXPECT_GE(ticks, 150 - 35);  // the best distance is up to 1 cm (33 ticks) behind
   EXPECT_LE(ticks, 151);
   EXPECT_EQ(arm.closes, 0);
   EXPECT_EQ(log.back(), "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21")

@@ -47,11 +47,16 @@ bool FreshTarget3d(const SagContext& ctx, int64_t within_us) {
   return ctx.has_target_3d && ctx.now_us - ctx.target_3d_us <= within_us;
 }
 
+// A fresh sighting whose box the image border does not cut: one to compare positions with.
+bool FreshWholeTarget3d(const SagContext& ctx, int64_t within_us) {
+  return FreshTarget3d(ctx, within_us) && ctx.target_3d_whole;
+}
+
 // Notes where the target is seen relative to the selected grasp (TargetNearGrasp's reference);
 // false, and the reference unchanged, without a fresh 3D sighting.
 bool NoteTargetOffset(SagContext* ctx) {
   const int64_t within_us = std::llround(ctx->options.detection_max_age_s * 1e6);
-  if (!HasGrasp(*ctx) || !FreshTarget3d(*ctx, within_us)) return false;
+  if (!HasGrasp(*ctx) || !FreshWholeTarget3d(*ctx, within_us)) return false;
   const grasp_t& g = ctx->grasps[static_cast<std::size_t>(ctx->grasp_index)];
   ctx->grasp_target_offset = {ctx->p_W_target[0] - g.p_W_tcp[0], ctx->p_W_target[1] - g.p_W_tcp[1]};
   return true;
@@ -240,7 +245,7 @@ class TargetNearGrasp : public ConditionNode {
     }
     // Not ticked for a while: a new check (a new reach), not the end of the last one.
     if (gap_.Begins(ctx_->now_us)) far_since_us_ = -1;
-    if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_)) {
+    if (!FreshWholeTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_)) {
       return NodeStatus::kSuccess;
     }
     const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
@@ -261,6 +266,21 @@ class TargetNearGrasp : public ConditionNode {
   int64_t far_since_us_ = -1;  // sighting time of the first of the far sightings in a row
   ResumeGap gap_;
 };
+
+// Where the end-effector (ARM_STATUS.p_W_ee, the flange) is with the tool centre at p_W_tcp
+// of the selected grasp, shifted by the reach correction: tool_centre_offset behind it along
+// the approach (the grasp frame's x). False without a valid grasp orientation.
+bool FlangeAtTcp(const SagContext& ctx, const double* p_W_tcp, Eigen::Vector3d* p_W_ee) {
+  const grasp_t& g = ctx.grasps[static_cast<std::size_t>(ctx.grasp_index)];
+  const Eigen::Quaterniond q(g.quat_WG[0], g.quat_WG[1], g.quat_WG[2], g.quat_WG[3]);
+  if (!(q.norm() > 0.5)) return false;
+  const Eigen::Vector3d approach = q.normalized().toRotationMatrix().col(0);
+  Eigen::Vector3d p(p_W_tcp[0], p_W_tcp[1], p_W_tcp[2]);
+  p.x() += ctx.grasp_correction[0];
+  p.y() += ctx.grasp_correction[1];
+  *p_W_ee = p - ctx.options.tool_centre_offset * approach;
+  return true;
+}
 
 // The closed-loop reach (beside ReachGrasp in a ReactiveSequence). Each fresh 3D sighting goes
 // into a ring; the median of the latest `sightings` of them, relative to the first full ring's
@@ -306,7 +326,8 @@ class TrackTarget : public ConditionNode {
       if (!HandAtPregrasp(from_pregrasp)) return NodeStatus::kSuccess;
       at_pregrasp_ = true;
     }
-    if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || ctx_->target_3d_us == last_sighting_us_) {
+    if (!FreshWholeTarget3d(*ctx_, int64_t{within} * 1000) ||
+        ctx_->target_3d_us == last_sighting_us_) {
       return NodeStatus::kSuccess;
     }
     last_sighting_us_ = ctx_->target_3d_us;
@@ -342,18 +363,12 @@ class TrackTarget : public ConditionNode {
     beyond_since_us_ = -1;
     last_sighting_us_ = -1;
   }
-  // The end-effector (ARM_STATUS.p_W_ee, the flange) within `within` of where it is with the
-  // tool centre at the commanded pre-grasp: tool_centre_offset behind it along the approach.
+  // The end-effector within `within` of where it is with the tool centre at the pre-grasp.
   bool HandAtPregrasp(double within) const {
     if (!ctx_->has_arm_status) return false;
     const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
-    const Eigen::Quaterniond q(g.quat_WG[0], g.quat_WG[1], g.quat_WG[2], g.quat_WG[3]);
-    if (!(q.norm() > 0.5)) return false;
-    const Eigen::Vector3d approach = q.normalized().toRotationMatrix().col(0);
-    Eigen::Vector3d p_pre(g.p_W_pregrasp[0], g.p_W_pregrasp[1], g.p_W_pregrasp[2]);
-    p_pre.x() += ctx_->grasp_correction[0];
-    p_pre.y() += ctx_->grasp_correction[1];
-    const Eigen::Vector3d p_ee_at_pre = p_pre - ctx_->options.tool_centre_offset * approach;
+    Eigen::Vector3d p_ee_at_pre;
+    if (!FlangeAtTcp(*ctx_, g.p_W_pregrasp, &p_ee_at_pre)) return false;
     const double* e = ctx_->arm_status.p_W_ee;
     return (Eigen::Vector3d(e[0], e[1], e[2]) - p_ee_at_pre).norm() <= within;
   }
@@ -384,16 +399,19 @@ class TrackTarget : public ConditionNode {
   ResumeGap gap_;
 };
 
-// Beside ReachGrasp: fails when the end-effector has moved less than `min_motion` for `msec`
-// (robot time) while the reach is not done: the hand stopped against the object's rim or at a
-// joint limit. Without it such a reach burned the whole reach timeout (12 s) pressing on the
-// object; failing early starts the next attempt from a fresh view. The pre-grasp wait (at most
+// Beside ReachGrasp: fails when for `msec` (robot time) the end-effector has come no closer,
+// by `min_motion`, to either its pre-grasp or its grasp pose than it ever was in this reach:
+// the hand stopped against the object's rim or at a joint limit. Progress is measured towards
+// the goals, not as motion: a hand creeping sideways along a rim (1 cm every 2 s) still
+// stalls. Without it such a reach burned the whole reach timeout (12 s) pressing on the object;
+// failing early starts the next attempt from a fresh view. The pre-grasp wait (at most
 // pregrasp_max_wait, 2 s) is shorter than the window.
 class ReachProgressing : public ConditionNode {
  public:
   ReachProgressing(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
   static PortList ProvidedPorts() {
-    return {InputPort<double>("min_motion", 0.01, "m the end-effector must move per window"),
+    return {InputPort<double>("min_motion", 0.01,
+                              "m the end-effector must come closer to a goal per window"),
             InputPort<int>("msec", 3000, "the window; <= 0: never fails")};
   }
 
@@ -404,23 +422,32 @@ class ReachProgressing : public ConditionNode {
     if (!GetInput("min_motion", &min_motion) || !GetInput("msec", &msec)) {
       return NodeStatus::kFailure;
     }
-    if (gap_.Begins(ctx_->now_us)) anchor_us_ = -1;  // a new reach
-    if (msec <= 0 || !ctx_->has_arm_status) return NodeStatus::kSuccess;
-    const double* p = ctx_->arm_status.p_W_ee;
-    if (anchor_us_ < 0 ||
-        std::hypot(p[0] - anchor_[0], p[1] - anchor_[1], p[2] - anchor_[2]) > min_motion) {
-      anchor_ = {p[0], p[1], p[2]};
-      anchor_us_ = ctx_->now_us;
+    if (gap_.Begins(ctx_->now_us)) progress_us_ = -1;  // a new reach
+    if (msec <= 0 || !ctx_->has_arm_status || !HasGrasp(*ctx_)) return NodeStatus::kSuccess;
+    const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
+    Eigen::Vector3d ee_pre, ee_grasp;
+    if (!FlangeAtTcp(*ctx_, g.p_W_pregrasp, &ee_pre) || !FlangeAtTcp(*ctx_, g.p_W_tcp, &ee_grasp)) {
       return NodeStatus::kSuccess;
     }
-    return ctx_->now_us - anchor_us_ < int64_t{msec} * 1000 ? NodeStatus::kSuccess
-                                                            : NodeStatus::kFailure;
+    const double* e = ctx_->arm_status.p_W_ee;
+    const Eigen::Vector3d p_ee(e[0], e[1], e[2]);
+    const double to_pre = (p_ee - ee_pre).norm(), to_grasp = (p_ee - ee_grasp).norm();
+    if (progress_us_ < 0 || to_pre < best_to_pre_ - min_motion ||
+        to_grasp < best_to_grasp_ - min_motion) {
+      best_to_pre_ = std::min(to_pre, progress_us_ < 0 ? to_pre : best_to_pre_);
+      best_to_grasp_ = std::min(to_grasp, progress_us_ < 0 ? to_grasp : best_to_grasp_);
+      progress_us_ = ctx_->now_us;
+      return NodeStatus::kSuccess;
+    }
+    return ctx_->now_us - progress_us_ < int64_t{msec} * 1000 ? NodeStatus::kSuccess
+                                                              : NodeStatus::kFailure;
   }
 
  private:
   SagContext* ctx_;
-  std::array<double, 3> anchor_{};
-  int64_t anchor_us_ = -1;
+  double best_to_pre_ = 0;
+  double best_to_grasp_ = 0;
+  int64_t progress_us_ = -1;
   ResumeGap gap_;
 };
 

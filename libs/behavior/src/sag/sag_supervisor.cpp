@@ -159,6 +159,20 @@ bool SagSupervisor::Init(const SagOptions& options, std::string_view xml, const 
   return true;
 }
 
+namespace {
+// The target's detection box at least kBorderPx from every image edge.
+bool BoxClearOfBorder(const detections_t& d) {
+  constexpr double kBorderPx = 2.0;
+  if (d.target_index < 0 || d.target_index >= d.num_detections ||
+      d.target_index >= static_cast<int>(d.detections.size()) || d.image_width <= 0 ||
+      d.image_height <= 0)
+    return false;
+  const double* b = d.detections[static_cast<std::size_t>(d.target_index)].box;
+  return b[0] >= kBorderPx && b[1] >= kBorderPx && b[2] <= d.image_width - 1 - kBorderPx &&
+         b[3] <= d.image_height - 1 - kBorderPx;
+}
+}  // namespace
+
 void SagSupervisor::Absorb(const SagInputs& in) {
   SagContext& c = context_;
   if (in.arm_status) {
@@ -177,6 +191,7 @@ void SagSupervisor::Absorb(const SagInputs& in) {
           for (int i = 0; i < 3; ++i) c.p_W_target[static_cast<std::size_t>(i)] = d.p_W_target[i];
           c.has_target_3d = true;
           c.target_3d_us = d.utime;
+          c.target_3d_whole = BoxClearOfBorder(d);
         }
         // Side in the base frame when 3D is known (y > 0 is left); else from the image
         // (x > 0 is right of centre, camera assumed level).

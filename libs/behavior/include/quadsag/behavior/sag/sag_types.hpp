@@ -166,6 +166,10 @@ struct SagContext {
   bool has_target_3d = false;
   std::array<double, 3> p_W_target{};
   int64_t target_3d_us = -1;
+  // Its detection box clear of the image border: a box cut by the border gives a biased
+  // centroid (a lying bottle's sliver at the top edge read 10 cm off), so the checks that
+  // compare positions (moved, tracked) skip such sightings.
+  bool target_3d_whole = false;
   // Grasp request / reply.
   int64_t next_request_id = 1;
   int64_t pending_request_id = 0;
