@@ -5,7 +5,7 @@
   target_class, grasp_class, detect_max_age_msec, lost_timeout_msec, grasp_timeout_msec,
   max_grasps, max_grasp_attempts, max_search_rotations, max_reacquisitions, ee_object_distance,
   yaw_tolerance, target_tolerance (YAML key target_moved_tolerance), moved_persist_msec
-  (target_moved_persist_s), reobserve_timeout_msec
+  (target_moved_persist_s), moved_cut_margin (target_moved_cut_margin), reobserve_timeout_msec
   (reobserve_timeout_s), hold_verify_msec (hold_verify_s), close_view_shift
   (close_view_max_shift), still_tolerance, still_msec (still_window_s), still_timeout_msec
   (still_timeout_s), still_max_offset, reach_correction, reach_max_shift, reach_tip_drop,
@@ -157,7 +157,8 @@
             <NoteTargetAtGrasp name="TargetFromAbove"/>
             <ReactiveSequence name="UnlessMoved">
               <TargetNearGrasp tolerance="{target_tolerance}" within_msec="{detect_max_age_msec}"
-                               persist_msec="{moved_persist_msec}" moved="{target_moved}"/>
+                               persist_msec="{moved_persist_msec}"
+                               cut_margin="{moved_cut_margin}" moved="{target_moved}"/>
               <Sequence name="PlaceLookReach">
                 <Timeout name="PlaceTimeout" msec="20000">
                   <Sequence name="PlaceBase">
@@ -270,6 +271,7 @@
       <input_port name="tolerance" type="double" default="0.07">m, how far the target may move</input_port>
       <input_port name="within_msec" type="int" default="300">max age of the 3D sighting</input_port>
       <input_port name="persist_msec" type="int" default="0">time the sightings must stay beyond tolerance</input_port>
+      <input_port name="cut_margin" type="double" default="0">m more for a sighting whose box the image border cuts</input_port>
       <output_port name="moved" type="bool">set true when it fails</output_port>
     </Condition>
     <Condition ID="TrackTarget">

@@ -572,9 +572,9 @@ TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
   EXPECT_EQ(step_allocations, 0);
 }
 
-// A sliver of the object at the image's edge (its box cut by the border) gives a biased
-// centroid: such sightings, however far off, never end the attempt as "moved"; the same
-// position seen whole does.
+// A sliver of the object at the image's edge (its box cut by the border) gives a centroid
+// biased by up to half the object's length: such a sighting is a move only beyond the
+// tolerance plus target_moved_cut_margin (7 + 10 cm); the same position seen whole is one.
 TEST_F(SagTreeTest, SightingsCutByTheImageBorderAreNotAMove) {
   options.target_moved_tolerance = 0.07;
   Create();
@@ -586,7 +586,9 @@ TEST_F(SagTreeTest, SightingsCutByTheImageBorderAreNotAMove) {
   cut_by_border = true;
   SeeAt(grasp_at[0] + 0.10, grasp_at[1] + 0.05, grasp_at[2]);  // 11 cm off
   for (int i = 0; i < 100; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
-  cut_by_border = false;
+  SeeAt(grasp_at[0] + 0.16, grasp_at[1] + 0.05, grasp_at[2]);  // 16.8 cm: still within
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
+  cut_by_border = false;  // seen whole there: it moved
   int ticks = 0;
   ASSERT_TRUE(
       StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; }, 50));
@@ -594,6 +596,25 @@ TEST_F(SagTreeTest, SightingsCutByTheImageBorderAreNotAMove) {
   EXPECT_LE(ticks, 17);
   EXPECT_EQ(arm.closes, 0);
   EXPECT_EQ(step_allocations, 0);
+}
+
+// An object pushed away while the hand is close, its box cut by the border (sag_0012: a
+// bottle sliding off under the camera), is still noticed once it is farther than the margin.
+TEST_F(SagTreeTest, AnObjectFarBeyondTheCutMarginMovedAlthoughCut) {
+  Create();
+  arm.object_visible = true;
+  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
+  arm.blocked = {Cmd::BASE_MOVE_FORWARD_GRASP << 16};
+  ASSERT_TRUE(StepUntilCommand(
+      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11"));
+  cut_by_border = true;
+  SeeAt(grasp_at[0] + 0.20, grasp_at[1] + 0.05, grasp_at[2]);  // 20.6 cm > 7 + 10 cm
+  int ticks = 0;
+  ASSERT_TRUE(
+      StepUntil([&](const SagOutputs& out) { return ++ticks, out.phase == Phase::kSearch; }, 50));
+  EXPECT_GE(ticks, 15);
+  EXPECT_LE(ticks, 17);
+  EXPECT_EQ(arm.closes, 0);
 }
 
 // Grasps are requested for a still object: a sliding one is watched (the camera servoing, the

@@ -232,26 +232,28 @@ class TargetNearGrasp : public ConditionNode {
     return {InputPort<double>("tolerance", 0.07, "m, how far the target may move"),
             InputPort<int>("within_msec", 300, "max age of the 3D sighting"),
             InputPort<int>("persist_msec", 0, "time the sightings must stay beyond tolerance"),
+            InputPort<double>("cut_margin", 0.0,
+                              "m more for a sighting whose box the image border cuts"),
             OutputPort<bool>("moved", "set true when it fails")};
   }
 
  protected:
   NodeStatus Check() override {
-    double tolerance = 0;
+    double tolerance = 0, cut_margin = 0;
     int within = 0, persist = 0;
     if (!GetInput("tolerance", &tolerance) || !GetInput("within_msec", &within) ||
-        !GetInput("persist_msec", &persist)) {
+        !GetInput("persist_msec", &persist) || !GetInput("cut_margin", &cut_margin)) {
       return NodeStatus::kFailure;
     }
     // Not ticked for a while: a new check (a new reach), not the end of the last one.
     if (gap_.Begins(ctx_->now_us)) far_since_us_ = -1;
-    if (!FreshWholeTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_)) {
+    if (!FreshTarget3d(*ctx_, int64_t{within} * 1000) || !HasGrasp(*ctx_)) {
       return NodeStatus::kSuccess;
     }
     const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
     const double d = std::hypot(ctx_->p_W_target[0] - g.p_W_tcp[0] - ctx_->grasp_target_offset[0],
                                 ctx_->p_W_target[1] - g.p_W_tcp[1] - ctx_->grasp_target_offset[1]);
-    if (d <= tolerance) {
+    if (d <= tolerance + (ctx_->target_3d_whole ? 0.0 : cut_margin)) {
       far_since_us_ = -1;
       return NodeStatus::kSuccess;
     }

@@ -135,6 +135,7 @@ bool SagSupervisor::Init(const SagOptions& options, std::string_view xml, const 
   set_double("yaw_tolerance", options.yaw_tolerance);
   set_double("target_tolerance", options.target_moved_tolerance);
   set_int("moved_persist_msec", ms(options.target_moved_persist_s));
+  set_double("moved_cut_margin", options.target_moved_cut_margin);
   set_int("reobserve_timeout_msec", ms(options.reobserve_timeout_s));
   set_int("hold_verify_msec", ms(options.hold_verify_s));
   set_double("close_view_shift", options.close_view_max_shift);

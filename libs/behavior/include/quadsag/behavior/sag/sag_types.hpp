@@ -51,6 +51,10 @@ struct SagOptions {
   // stray centroid (the wrist camera rising beside a tall box, sag_0041) is not a move; a
   // pushed object stays away.
   double target_moved_persist_s = 0.3;
+  // m: a sighting whose box the image border cuts has a centroid biased towards the visible
+  // part, by up to half the object's length (a lying bottle's sliver at the top edge read
+  // 10 cm off): it counts as moved only beyond target_moved_tolerance plus this.
+  double target_moved_cut_margin = 0.10;
   // s: how long a re-observation (close view, retry) waits for a fresh sighting.
   double reobserve_timeout_s = 2.0;
   // s: the lifted pose is held this long, then the object must still be in the gripper.
@@ -109,6 +113,8 @@ struct SagOptions {
     a->VisitOptional("empty_gripper_opening", &empty_gripper_opening, config::Bounds{0.0, 0.085});
     a->VisitOptional("target_moved_tolerance", &target_moved_tolerance, config::Bounds{0.01, 1.0});
     a->VisitOptional("target_moved_persist_s", &target_moved_persist_s, config::Bounds{0.0, 5.0});
+    a->VisitOptional("target_moved_cut_margin", &target_moved_cut_margin,
+                     config::Bounds{0.0, 1.0});
     a->VisitOptional("reobserve_timeout_s", &reobserve_timeout_s, config::Bounds{0.1, 30.0});
     a->VisitOptional("hold_verify_s", &hold_verify_s, config::Bounds{0.0, 10.0});
     a->VisitOptional("close_view_max_shift", &close_view_max_shift, config::Bounds{0.0, 0.5});
