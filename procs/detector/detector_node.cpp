@@ -25,6 +25,8 @@ DetectorNode::DetectorNode(bus::Bus& bus, std::unique_ptr<perception::DetectionP
               [this](const detector_target_t& target) { OnTarget(target); }),
       heartbeat_(bus, "detector", options.heartbeat_hz),
       loop_stats_(1e6 / options.nominal_frame_rate_hz) {
+  // The clock comes from CAMERA only: a target sent while the camera stalls is ahead of it.
+  target_.SetClockWindow(-1, int64_t{60'000'000});
   if (!options_.target_class.empty()) pipeline_->SetTargetClass(options_.target_class);
   heartbeat_.Track(camera_);
   heartbeat_.Track(target_);

@@ -32,6 +32,9 @@ GraspGeneratorNode::GraspGeneratorNode(bus::Bus& bus,
       frames_(config.frame_ring_size),
       detection_ring_(config.frame_ring_size * 2),
       params_(config.params) {
+  // This process's clock comes from CAMERA only: with the camera stalled, a request on the
+  // supervisor's clock is ahead of it, and deserves its reply ("the latest frame is N s old").
+  requests_.SetClockWindow(-1, int64_t{60'000'000});
   heartbeat_.Track(camera_);
   heartbeat_.Track(detections_);
   heartbeat_.Track(requests_);

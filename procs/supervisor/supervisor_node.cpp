@@ -22,6 +22,9 @@ SupervisorNode::SupervisorNode(bus::Bus& bus, std::unique_ptr<behavior::sag::Sag
       heartbeat_(bus, "supervisor"),
       robot_state_(bus, ch::kRobotState, 2000,
                    [this](const robot_state_t& s) { OnRobotState(s); }) {
+  // A reply carries its request's stamp: it may be as old as the reply timeout allows (the id
+  // pairs it with the request); ahead of the clock is refused as for every input.
+  grasp_candidates_.SetClockWindow(int64_t{60'000'000}, -1);
   heartbeat_.Track(arm_status_);
   heartbeat_.Track(detections_);
   heartbeat_.Track(grasp_candidates_);

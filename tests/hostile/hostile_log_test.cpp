@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "hostile_bytes.hpp"
+#include "quadsag/bus/malformed.hpp"
 #include "quadsag/bus/sample_messages.hpp"
 #include "quadsag/viz/run_log.hpp"
 

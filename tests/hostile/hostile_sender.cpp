@@ -12,7 +12,7 @@
 #include <map>
 #include <string>
 
-#include "hostile_bytes.hpp"
+#include "quadsag/bus/malformed.hpp"
 #include "quadsag/bus/sample_messages.hpp"
 
 namespace {

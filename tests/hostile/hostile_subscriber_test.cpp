@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "hostile_bytes.hpp"
+#include "quadsag/bus/malformed.hpp"
 #include "quadsag/bus/bus.hpp"
 #include "quadsag/bus/sample_messages.hpp"
 #include "quadsag/bus/subscriber.hpp"
@@ -146,11 +146,15 @@ TYPED_TEST(HostileDatagram, EveryMalformedDatagramIsACountedDropAndNothingEscape
   // A 20,000,000-element claim allocated ~1.5 GB before the schema check: now a few MB at most.
   EXPECT_LT(PeakRssKb() - rss_before, 16 * 1024)
       << "peak RSS grew by " << PeakRssKb() - rss_before << " kB";
-  // And the subscriber still works.
-  bus->lcm().publish("CH", good.data(), static_cast<unsigned>(good.size()));
+  // And the subscriber still works: a good message stamped after what it delivered (a driver's
+  // ROBOT_STATE and CAMERA stamps must move forward).
+  Msg next = sample;
+  next.utime = std::max(sample.utime, sub.latest().utime) + 1000;
+  const auto good_next = Encode(next);
+  bus->lcm().publish("CH", good_next.data(), static_cast<unsigned>(good_next.size()));
   bus->HandleAvailable();
   EXPECT_EQ(sub.counters().messages, c.messages + 1);
-  EXPECT_EQ(Encode(sub.latest()), good);
+  EXPECT_EQ(Encode(sub.latest()), good_next);
   std::printf("%s: %llu datagrams, %llu delivered, %llu rejected, %llu decode errors\n",
               Msg::getTypeName(), static_cast<unsigned long long>(sent + 1),
               static_cast<unsigned long long>(sub.counters().messages),

@@ -1,7 +1,7 @@
 # `quadsag_run` (as `sag run` and `sag batch`): scenarios through the real process graph.
 add_library(quadsag_run_support STATIC src/run_monitor.cpp src/run_support.cpp)
 target_include_directories(quadsag_run_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(quadsag_run_support PUBLIC quadsag::lcmtypes PRIVATE yaml-cpp
+target_link_libraries(quadsag_run_support PUBLIC quadsag::lcmtypes PRIVATE quadsag::bus yaml-cpp
                       quadsag_warnings)
 
 # Benchmark batches: the runner pool, rows and report, figures (tools/viz's plot module), merge.

@@ -32,12 +32,6 @@ bool RobotClock::Offer(int64_t utime, std::string* why) {
     candidate_count_ = 0;
     return true;
   }
-  if (utime >= 0 && utime <= tolerance_us_) {  // the driver restarted its clock at zero
-    now_us_ = utime;
-    candidate_count_ = 0;
-    ++restarts_;
-    return true;
-  }
   if (candidate_count_ > 0 && utime >= candidate_us_ && Near(utime, candidate_us_)) {
     ++candidate_count_;
   } else {
@@ -45,9 +39,10 @@ bool RobotClock::Offer(int64_t utime, std::string* why) {
   }
   candidate_us_ = utime;
   if (candidate_count_ >= kConsistentToJump) {
+    // Back to near zero: the driver restarted its clock (RESET, LOAD_SCENARIO); else a jump.
+    ++(utime < now_us_ && utime <= kConsistentToJump * tolerance_us_ ? restarts_ : jumps_);
     now_us_ = utime;
     candidate_count_ = 0;
-    ++jumps_;
     return true;
   }
   ++rejected_;

@@ -205,17 +205,18 @@ TEST(BusAllocation, SteadyStatePublishAndReceiveOfFixedSizeMessagesDoNotAllocate
   Publisher<leg_command_t> cmd_pub(*bus, "LEG_COMMAND");
   robot_state_t state = samples::RobotState();
   const leg_command_t cmd = samples::LegCommand();
+  state.utime = 0;
   ASSERT_TRUE(pub.Publish(state));  // warm-up
   bus->HandleAvailable();
   const int64_t before = quadsag::testing::AllocationCount();
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 1; i <= 100; ++i) {  // the driver's stamps only move forward
     state.utime = 1000 * i;
     ASSERT_TRUE(pub.Publish(state));
     ASSERT_TRUE(cmd_pub.Publish(cmd));
     bus->HandleAvailable();
   }
   EXPECT_EQ(quadsag::testing::AllocationCount() - before, 0);
-  EXPECT_EQ(last, 99000);
+  EXPECT_EQ(last, 100000);
 }
 
 }  // namespace

@@ -43,15 +43,27 @@ TEST(RobotClock, RestartAtZeroAndAConsistentJumpAreAccepted) {
   RobotClock clock;
   std::string why;
   ASSERT_TRUE(clock.Offer(30'000'000, &why));
-  EXPECT_TRUE(clock.Offer(0, &why));  // RESET / LOAD_SCENARIO
+  // RESET / LOAD_SCENARIO: the third state in a row from zero restarts the clock.
+  EXPECT_FALSE(clock.Offer(0, &why));
+  EXPECT_FALSE(clock.Offer(1000, &why));
+  EXPECT_TRUE(clock.Offer(2000, &why));
   EXPECT_EQ(clock.restarts(), 1);
-  EXPECT_TRUE(clock.Offer(1000, &why));
+  EXPECT_EQ(clock.jumps(), 0);
+  EXPECT_TRUE(clock.Offer(3000, &why));
   // This process was stopped for 3 s while the driver went on: three states in a row agree.
   EXPECT_FALSE(clock.Offer(3'001'000, &why));
   EXPECT_FALSE(clock.Offer(3'002'000, &why));
   EXPECT_TRUE(clock.Offer(3'003'000, &why));
   EXPECT_EQ(clock.now_us(), 3'003'000);
   EXPECT_EQ(clock.jumps(), 1);
+  EXPECT_EQ(clock.restarts(), 1);
+  // Stamps of zero among good ones (garbage at 100 Hz) are no restart.
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_FALSE(clock.Offer(0, &why));
+    EXPECT_FALSE(clock.Offer(1000 * i, &why));
+    EXPECT_TRUE(clock.Offer(3'003'000 + 100 * i, &why));
+  }
+  EXPECT_EQ(clock.restarts(), 1);
   // Forged stamps interleaved with good ones never add up to a jump.
   for (int i = 0; i < 10; ++i) {
     EXPECT_FALSE(clock.Offer(900'000'000 + i, &why));
@@ -110,6 +122,87 @@ TEST(RobotClock, SubscriberStampWindowForInputsAnsweringOwnClock) {
   EXPECT_EQ(sub.last_error(),
             "leg_command_t: utime -9223372036854775808 is 9223372036854785808 us behind the "
             "clock (10000), outside the window of -1000000/+0 us");
+}
+
+// Inputs from other processes are held to this process's robot clock once it is established:
+// a flood of DETECTIONS garbage stamped 0 (or ahead) never replaces the real latest one.
+TEST(RobotClock, OtherInputsOutsideTheClockWindowAreRefused) {
+  auto bus = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus, nullptr);
+  Subscriber<robot_state_t> states(*bus, "ROBOT_STATE");
+  Subscriber<detections_t> detections(*bus, "DETECTIONS");
+  Subscriber<grasp_candidates_t> replies(*bus, "GRASP_CANDIDATES");
+  replies.SetClockWindow(60'000'000, -1);  // a reply is stamped with its request's time
+  Publisher<robot_state_t> state_pub(*bus, "ROBOT_STATE");
+  Publisher<detections_t> det_pub(*bus, "DETECTIONS");
+  Publisher<grasp_candidates_t> reply_pub(*bus, "GRASP_CANDIDATES");
+  const auto publish_detections = [&](int64_t t) {
+    detections_t d = samples::Detections();
+    d.utime = t;
+    ASSERT_TRUE(det_pub.Publish(d));
+    bus->HandleAvailable();
+  };
+  // Before the clock is established anything in range goes.
+  publish_detections(0);
+  EXPECT_EQ(detections.counters().messages, 1u);
+  robot_state_t s = samples::RobotState();
+  s.utime = 20'000'000;
+  ASSERT_TRUE(state_pub.Publish(s));
+  bus->HandleAvailable();
+  publish_detections(19'950'000);  // a frame 50 ms old: fine
+  publish_detections(0);
+  publish_detections(21'500'000);
+  publish_detections(kMax);
+  EXPECT_EQ(detections.counters().messages, 2u);
+  EXPECT_EQ(detections.counters().rejected, 3u);
+  EXPECT_EQ(detections.latest().utime, 19'950'000);
+  EXPECT_EQ(detections.last_error(),
+            "detections_t: utime 9223372036854775807 is 9223372036834775807 us ahead of the robot "
+            "clock (20000000), outside the window of -1000000/+1000000 us");
+  grasp_candidates_t g = samples::GraspCandidates();
+  g.utime = 12'000'000;  // requested 8 s ago
+  ASSERT_TRUE(reply_pub.Publish(g));
+  g.utime = 21'500'000;
+  ASSERT_TRUE(reply_pub.Publish(g));
+  bus->HandleAvailable();
+  EXPECT_EQ(replies.counters().messages, 1u);
+  EXPECT_EQ(replies.counters().rejected, 1u);
+}
+
+// Garbage ROBOT_STATE stamped 0 among the driver's 1 kHz stream, and one stamped a little
+// back: none reaches the controller, and the clock never restarts.
+TEST(RobotClock, StateStampsOnlyMoveForward) {
+  auto bus = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus, nullptr);
+  std::vector<int64_t> seen;
+  Subscriber<robot_state_t> sub(*bus, "ROBOT_STATE", 200,
+                                [&](const robot_state_t& m) { seen.push_back(m.utime); });
+  Publisher<robot_state_t> pub(*bus, "ROBOT_STATE");
+  robot_state_t m = samples::RobotState();
+  std::vector<int64_t> expected;
+  for (int i = 0; i < 30; ++i) {
+    m.utime = 5'000'000 + 1000 * i;
+    expected.push_back(m.utime);
+    ASSERT_TRUE(pub.Publish(m));
+    bus->HandleAvailable();
+    if (i % 3 == 0) {
+      robot_state_t junk = samples::RobotState(7);
+      junk.utime = i % 2 == 0 ? 0 : m.utime - 500;
+      ASSERT_TRUE(pub.Publish(junk));
+      bus->HandleAvailable();
+    }
+  }
+  EXPECT_EQ(seen, expected);
+  EXPECT_EQ(bus->clock().restarts(), 0);
+  EXPECT_EQ(sub.counters().rejected, 10u);
+  // A real restart (RESET): the third state from zero is taken.
+  for (int64_t t : {int64_t{0}, int64_t{1000}, int64_t{2000}, int64_t{3000}}) {
+    m.utime = t;
+    ASSERT_TRUE(pub.Publish(m));
+    bus->HandleAvailable();
+  }
+  EXPECT_EQ(seen.back(), 3000);
+  EXPECT_EQ(bus->clock().restarts(), 1);
 }
 
 TEST(LoopStats, AJumpedStampIsADiscontinuityNotAPeriod) {

@@ -36,6 +36,9 @@ class GraspGeneratorNodeTest : public ::testing::Test {
     node_ = std::make_unique<GraspGeneratorNode>(*bus_, std::move(generator), config_);
     replies_ = std::make_unique<bus::Subscriber<grasp_candidates_t>>(
         *bus_, bus::channels::kGraspCandidates);
+    // One bus, one clock (the generator's CAMERA): replies carry their requests' stamps, which
+    // these tests put far from it on purpose.
+    replies_->SetClockWindow(int64_t{60'000'000}, int64_t{60'000'000});
     heartbeats_ = std::make_unique<bus::Subscriber<heartbeat_t>>(*bus_, bus::kHeartbeatChannel);
 
     // A bottle standing on the ground 0.6 m in front of the wrist camera.

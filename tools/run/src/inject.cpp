@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "quadsag/bus/malformed.hpp"
+#include "quadsag/bus/sample_messages.hpp"
 #include "run_support.hpp"
 
 namespace quadsag::run {
@@ -55,7 +57,76 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
+// A bus channel's message type, as the sample message to forge and to garble.
+struct ChannelType {
+  const char* channel;
+  // Encoded sample stamped `utime`; `small`: a small version (a 4x3 camera frame) for garbling,
+  // whose malformed list grows with the square of the size.
+  std::vector<uint8_t> (*encode)(int64_t utime, bool small);
+};
+
+template <class Msg>
+std::vector<uint8_t> Stamped(Msg m, int64_t utime) {
+  m.utime = utime;
+  return hostile::Encode(m);
+}
+
+const std::vector<ChannelType>& ChannelTypes() {
+  namespace s = bus::samples;
+  static const std::vector<ChannelType> types = {
+      {"ROBOT_STATE", [](int64_t t, bool) { return Stamped(s::RobotState(), t); }},
+      {"LEG_COMMAND", [](int64_t t, bool) { return Stamped(s::LegCommand(), t); }},
+      {"ARM_COMMAND", [](int64_t t, bool) { return Stamped(s::ArmCommand(), t); }},
+      {"BASE_COMMAND", [](int64_t t, bool) { return Stamped(s::BaseCommand(), t); }},
+      {"CAMERA",
+       [](int64_t t, bool small) {
+         return Stamped(small ? s::CameraFrame(4, 3) : s::CameraFrame(), t);
+       }},
+      {"DETECTIONS", [](int64_t t, bool) { return Stamped(s::Detections(), t); }},
+      {"DETECTOR_TARGET", [](int64_t t, bool) { return Stamped(s::DetectorTarget(), t); }},
+      {"GRASP_REQUEST", [](int64_t t, bool) { return Stamped(s::GraspRequest(), t); }},
+      {"GRASP_CANDIDATES", [](int64_t t, bool) { return Stamped(s::GraspCandidates(), t); }},
+      {"SAG_COMMAND", [](int64_t t, bool) { return Stamped(s::SagCommand(), t); }},
+      {"ARM_STATUS", [](int64_t t, bool) { return Stamped(s::ArmStatus(), t); }},
+      {"BT_STATUS", [](int64_t t, bool) { return Stamped(s::BtStatus(), t); }},
+      {"HEARTBEAT", [](int64_t t, bool) { return Stamped(s::Heartbeat(), t); }},
+      {"SIM_TRUTH", [](int64_t t, bool) { return Stamped(s::SimTruth(), t); }},
+      {"SIM_CONTROL", [](int64_t t, bool) { return Stamped(s::SimControl(), t); }},
+  };
+  return types;
+}
+
+const ChannelType* FindChannel(const std::string& channel) {
+  for (const auto& c : ChannelTypes())
+    if (channel == c.channel) return &c;
+  return nullptr;
+}
+
+int64_t ToUs(double s) {
+  return static_cast<int64_t>(std::llround(s * 1e6));
+}
+
 }  // namespace
+
+std::vector<std::string> InjectableChannels() {
+  std::vector<std::string> out;
+  for (const auto& c : ChannelTypes()) out.emplace_back(c.channel);
+  return out;
+}
+
+std::vector<uint8_t> ValidDatagram(const std::string& channel, int64_t utime) {
+  const ChannelType* c = FindChannel(channel);
+  return c ? c->encode(utime, false) : std::vector<uint8_t>{};
+}
+
+std::vector<std::vector<uint8_t>> MalformedDatagrams(const std::string& channel) {
+  const ChannelType* c = FindChannel(channel);
+  if (c == nullptr) return {};
+  const auto other = ValidDatagram(channel == "ROBOT_STATE" ? "LEG_COMMAND" : "ROBOT_STATE", 0);
+  std::vector<std::vector<uint8_t>> out;
+  for (auto& d : hostile::Malformed(c->encode(0, true), other)) out.push_back(std::move(d.bytes));
+  return out;
+}
 
 bool ParseInjection(const std::string& spec, const std::vector<std::string>& processes,
                     Injection* out, std::string* error) {
@@ -64,7 +135,10 @@ bool ParseInjection(const std::string& spec, const std::vector<std::string>& pro
     return false;
   };
   const auto colon = spec.find(':');
-  if (colon == std::string::npos) return fail("expected kill:PROC@T, stop:PROC@T+D or loss:P");
+  if (colon == std::string::npos)
+    return fail(
+        "expected kill:PROC@T, stop:PROC@T+D, loss:P, garbage:CHANNEL@HZ, forge:CHANNEL@HZ or "
+        "clock:CHANNEL@T[,DT]");
   const std::string kind = spec.substr(0, colon);
   const std::string rest = spec.substr(colon + 1);
   Injection inj;
@@ -76,8 +150,41 @@ bool ParseInjection(const std::string& spec, const std::vector<std::string>& pro
     *out = inj;
     return true;
   }
+  if (kind == "garbage" || kind == "forge" || kind == "clock") {
+    inj.kind = kind == "garbage" ? Injection::Kind::kGarbage
+               : kind == "forge" ? Injection::Kind::kForge
+                                 : Injection::Kind::kClock;
+    const auto at = rest.find('@');
+    const std::string form =
+        kind == "clock" ? "clock:CHANNEL@T[,DT] (T in s of sim time, DT in s, default 1000)"
+                        : kind + ":CHANNEL@HZ (HZ datagrams per s of wall time)";
+    if (at == std::string::npos) return fail("expected " + form);
+    inj.channel = rest.substr(0, at);
+    if (FindChannel(inj.channel) == nullptr) {
+      std::string names;
+      for (const auto& c : InjectableChannels()) names += (names.empty() ? "" : ", ") + c;
+      return fail("no channel '" + inj.channel + "' (one of " + names + ")");
+    }
+    std::string value = rest.substr(at + 1);
+    if (inj.kind == Injection::Kind::kClock) {
+      const auto comma = value.find(',');
+      if (comma != std::string::npos) {
+        if (!ParseNumber(value.substr(comma + 1), &inj.offset_s) || inj.offset_s == 0 ||
+            std::abs(inj.offset_s) > 1e9)
+          return fail("the clock offset must be a nonzero number of s (at most 1e9), got '" +
+                      value.substr(comma + 1) + "'");
+        value = value.substr(0, comma);
+      }
+      if (!ParseNumber(value, &inj.t) || inj.t < 0 || inj.t > 1e6)
+        return fail("the time must be a number of s of sim time >= 0, got '" + value + "'");
+    } else if (!ParseNumber(value, &inj.rate_hz) || inj.rate_hz <= 0 || inj.rate_hz > 10000) {
+      return fail("the rate must be in (0, 10000] datagrams per s, got '" + value + "'");
+    }
+    *out = inj;
+    return true;
+  }
   if (kind != "kill" && kind != "stop")
-    return fail("unknown kind '" + kind + "' (kill, stop or loss)");
+    return fail("unknown kind '" + kind + "' (kill, stop, loss, garbage, forge or clock)");
   inj.kind = kind == "kill" ? Injection::Kind::kKill : Injection::Kind::kStop;
   const auto at = rest.find('@');
   if (at == std::string::npos)
@@ -107,12 +214,61 @@ bool ParseInjection(const std::string& spec, const std::vector<std::string>& pro
   return true;
 }
 
-Injector::Injector(std::vector<Injection> injections) : injections_(std::move(injections)) {
+Injector::Injector(std::vector<Injection> injections, Publish publish)
+    : injections_(std::move(injections)), publish_(std::move(publish)) {
   for (const auto& i : injections_) {
     InjectionResult r;
     r.spec = i.spec;
     results_.push_back(r);
+    Stream st;
+    if (i.kind == Injection::Kind::kGarbage) st.datagrams = MalformedDatagrams(i.channel);
+    streams_.push_back(std::move(st));
   }
+}
+
+void Injector::PollBus(std::size_t k, double sim_t, double wall_now,
+                       std::vector<std::string>* lines) {
+  const Injection& inj = injections_[k];
+  InjectionResult& r = results_[k];
+  Stream& st = streams_[k];
+  if (!publish_) {
+    if (!r.fired) r.detail = "no bus to send on";
+    return;
+  }
+  if (inj.kind == Injection::Kind::kClock) {
+    if (r.fired || sim_t < inj.t) return;
+    r.fired = true;
+    r.sim_time = sim_t;
+    publish_(inj.channel, ValidDatagram(inj.channel, ToUs(sim_t + inj.offset_s)));
+    r.detail = "one " + inj.channel + " stamped " + (inj.offset_s > 0 ? "+" : "") +
+               Fixed(inj.offset_s, 3) + " s from the sim time";
+    lines->push_back(r.spec + ": " + r.detail + " at " + Fixed(sim_t, 3) + " s of sim time");
+    return;
+  }
+  // garbage, forge: a steady rate in wall time from the first poll on (the sim is running).
+  if (st.start_wall < 0) {
+    st.start_wall = wall_now;
+    r.fired = true;
+    lines->push_back(r.spec + ": sending from " + Fixed(sim_t, 3) + " s of sim time");
+  }
+  const long due = static_cast<long>((wall_now - st.start_wall) * inj.rate_hz) + 1 - st.skipped;
+  // At most a burst of 200 per poll: a runner that was away catches up without a flood.
+  for (long n = 0; st.sent < due && n < 200; ++n) {
+    if (inj.kind == Injection::Kind::kGarbage) {
+      if (st.datagrams.empty()) break;
+      publish_(inj.channel, st.datagrams[static_cast<std::size_t>(st.sent) % st.datagrams.size()]);
+    } else {
+      publish_(inj.channel, ValidDatagram(inj.channel, ToUs(sim_t)));
+    }
+    ++st.sent;
+  }
+  if (st.sent < due) st.skipped += due - st.sent;  // skipped, not owed
+  r.detail = inj.kind == Injection::Kind::kGarbage
+                 ? std::to_string(st.sent) + " malformed datagrams (" +
+                       std::to_string(st.datagrams.size()) + " kinds) at " +
+                       Fixed(inj.rate_hz, 0) + " Hz"
+                 : std::to_string(st.sent) + " forged messages at " + Fixed(inj.rate_hz, 0) +
+                       " Hz";
 }
 
 bool Injector::SetUpLoss(std::string* error) {
@@ -167,6 +323,11 @@ std::vector<std::string> Injector::Poll(double sim_t, const std::map<std::string
   for (std::size_t k = 0; k < injections_.size(); ++k) {
     const Injection& inj = injections_[k];
     InjectionResult& r = results_[k];
+    if (inj.kind == Injection::Kind::kGarbage || inj.kind == Injection::Kind::kForge ||
+        inj.kind == Injection::Kind::kClock) {
+      PollBus(k, sim_t, wall_now, &lines);
+      continue;
+    }
     if (inj.kind == Injection::Kind::kLoss || r.fired || sim_t < inj.t) continue;
     const auto p = pids.find(inj.process);
     if (p == pids.end() || p->second <= 0) continue;  // not (yet, again) running: try later
@@ -195,9 +356,36 @@ void Injector::ResumeAll() {
   stopped_.clear();
 }
 
+std::string DescribeDrops(const std::vector<Injection>& injections,
+                          const ProcessCounters& counters) {
+  std::vector<std::string> channels;
+  for (const auto& inj : injections) {
+    if (inj.channel.empty()) continue;
+    bool seen = false;
+    for (const auto& c : channels) seen |= c == inj.channel;
+    if (!seen) channels.push_back(inj.channel);
+  }
+  std::string out;
+  for (const auto& channel : channels) {
+    std::string per;
+    for (const auto& [process, values] : counters) {
+      const auto get = [&](const std::string& name) -> int64_t {
+        const auto it = values.find(channel + "." + name);
+        return it == values.end() ? -1 : it->second;
+      };
+      const int64_t decode = get("decode_errors"), rejected = get("rejected");
+      if (decode < 0 && rejected < 0) continue;  // not a receiver of this channel
+      per += (per.empty() ? "" : ", ") + process + " " + std::to_string(std::max<int64_t>(0, decode)) +
+             " decode errors + " + std::to_string(std::max<int64_t>(0, rejected)) + " rejected";
+    }
+    out += (out.empty() ? "" : "; ") + channel + ": " + (per.empty() ? "no receiver reports it" : per);
+  }
+  return out;
+}
+
 std::string AddFaultFields(const std::string& json, const std::vector<InjectionResult>& injected,
                            const std::map<std::string, int>& restarts,
-                           const std::map<std::string, int>& stalls) {
+                           const std::map<std::string, int>& stalls, const std::string& drops) {
   // Flat string values: the batch reads run lines back as flat JSON objects.
   const auto close = json.rfind('}');
   if (close == std::string::npos) return json;
@@ -220,7 +408,8 @@ std::string AddFaultFields(const std::string& json, const std::vector<InjectionR
   const std::string r = list(restarts, &restart_total), st = list(stalls, &stall_total);
   const std::string add = ",\"injected\":\"" + JsonEscape(text) + "\",\"restarts\":\"" +
                           JsonEscape(r) + "\",\"restart_count\":" + std::to_string(restart_total) +
-                          ",\"stalls\":\"" + JsonEscape(st) + "\"";
+                          ",\"stalls\":\"" + JsonEscape(st) + "\"" +
+                          (drops.empty() ? "" : ",\"drops\":\"" + JsonEscape(drops) + "\"");
   return json.substr(0, close) + add + json.substr(close);
 }
 

@@ -73,8 +73,11 @@ stops the graph with SIGINT and prints one JSON line:
   --verbose        the launcher's prefixed process output on stderr
   --inject SPEC    a fault, repeatable: kill:PROC@T (SIGKILL at T s of sim time),
                    stop:PROC@T+D (SIGSTOP at T, SIGCONT D s of wall time later), loss:P (P %
-                   of the datagrams in the run's namespace dropped); the JSON line gets
-                   "injected", "restarts", "restart_count" and "stalls"
+                   of the datagrams in the run's namespace dropped), garbage:CHANNEL@HZ
+                   (malformed datagrams), forge:CHANNEL@HZ (valid-looking messages stamped
+                   with the sim time), clock:CHANNEL@T[,DT] (one message stamped DT s, default
+                   +1000, from the sim time); the JSON line gets "injected", "restarts",
+                   "restart_count" and "stalls"
 Exit status: 0 grasped, 1 any other result, 2 bad usage or scenario file.
 
 batch: runs each FILE (FILE@SEED for one seed; --seeds N runs a randomised scenario with seeds
@@ -304,6 +307,9 @@ struct Listener {
   double last_truth_wall = 0.0, first_truth_wall = 0.0, last_sim_time = -1.0;
   double first_sim_time = 0.0;
   std::map<std::string, double> heartbeat_wall;  // process -> wall time of its last heartbeat
+  // Counters of the graph's own processes (a forged heartbeat may name any process).
+  const std::vector<std::string>* processes = nullptr;
+  ProcessCounters* counters = nullptr;
 
   void OnTruth(const lcm::ReceiveBuffer*, const std::string&, const sim_truth_t* m) {
     const double t = 1e-6 * static_cast<double>(m->utime);
@@ -326,6 +332,17 @@ struct Listener {
   }
   void OnHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const heartbeat_t* m) {
     heartbeat_wall[m->process] = WallNow();
+    if (counters == nullptr || processes == nullptr) return;
+    bool ours = false;
+    for (const auto& p : *processes) ours |= p == m->process;
+    if (!ours) return;
+    auto& values = (*counters)[m->process];
+    const int n = std::min<int>(m->num_counters, static_cast<int>(
+                                                     std::min(m->counter_names.size(),
+                                                              m->counter_values.size())));
+    for (int i = 0; i < n; ++i)
+      values[m->counter_names[static_cast<std::size_t>(i)]] =
+          m->counter_values[static_cast<std::size_t>(i)];
   }
   std::string Silent(const std::vector<std::string>& expected, double now, double max_age) const {
     std::string out;
@@ -356,7 +373,9 @@ int Run(const RunOptions& opt) {
   rec.seed = opt.seed;
   rec.result = "error";
   std::optional<Injector> injector;
+  lcm::LCM* inject_bus = nullptr;  // the run's bus once open
   std::optional<EventsWatcher> events;
+  ProcessCounters heartbeat_counters;  // the graph's processes' latest heartbeat counters
   // The run's JSON line; with faults injected or processes restarted, what happened to them.
   auto json = [&]() {
     const std::string line = ToJson(rec);
@@ -365,7 +384,9 @@ int Run(const RunOptions& opt) {
     if (!faults) return line;
     return AddFaultFields(line, injector ? injector->results() : std::vector<InjectionResult>{},
                           events ? events->restarts() : std::map<std::string, int>{},
-                          events ? events->stalls() : std::map<std::string, int>{});
+                          events ? events->stalls() : std::map<std::string, int>{},
+                          injector ? DescribeDrops(injector->injections(), heartbeat_counters)
+                                   : std::string());
   };
   auto emit = [&](int code) {
     std::printf("%s\n", json().c_str());
@@ -418,7 +439,13 @@ int Run(const RunOptions& opt) {
       }
       injections.push_back(inj);
     }
-    injector.emplace(std::move(injections));
+    // garbage, forge and clock send on the run's own bus, opened below.
+    injector.emplace(std::move(injections),
+                     [&inject_bus](const std::string& channel, const std::vector<uint8_t>& bytes) {
+                       if (inject_bus != nullptr)
+                         inject_bus->publish(channel, bytes.data(),
+                                             static_cast<unsigned>(bytes.size()));
+                     });
   }
 
   // The run folder: what was run (scenario, graph) next to what happened (log, outputs).
@@ -500,6 +527,7 @@ int Run(const RunOptions& opt) {
     std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
     return emit(1);
   }
+  inject_bus = &lcm;
   MonitorConfig mc;
   mc.lift_height = sc.success.lift_height;
   mc.hold_time = sc.success.hold_time;
@@ -508,6 +536,12 @@ int Run(const RunOptions& opt) {
   RunMonitor monitor(mc);
   Listener listener;
   listener.monitor = &monitor;
+  std::vector<std::string> graph_processes;
+  for (const auto& p : graph.processes) graph_processes.push_back(p.name);
+  if (injector->any()) {  // the receivers' drop counters go into the JSON line
+    listener.processes = &graph_processes;
+    listener.counters = &heartbeat_counters;
+  }
   lcm.subscribeFunction("SIM_TRUTH", &OnChecked<sim_truth_t, &Listener::OnTruth>, &listener);
   lcm.subscribeFunction("BT_STATUS", &OnChecked<bt_status_t, &Listener::OnBt>, &listener)
       ->setQueueCapacity(1000);

@@ -5,6 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <map>
+
+#include "quadsag/robot_state_t.hpp"
 #include "run_support.hpp"
 
 namespace quadsag::run {
@@ -26,6 +29,79 @@ TEST(Inject, ParsesEveryKind) {
   ASSERT_TRUE(ParseInjection("loss:10", kProcs, &i, &error)) << error;
   EXPECT_EQ(i.kind, Injection::Kind::kLoss);
   EXPECT_DOUBLE_EQ(i.percent, 10.0);
+  ASSERT_TRUE(ParseInjection("garbage:DETECTIONS@100", kProcs, &i, &error)) << error;
+  EXPECT_EQ(i.kind, Injection::Kind::kGarbage);
+  EXPECT_EQ(i.channel, "DETECTIONS");
+  EXPECT_DOUBLE_EQ(i.rate_hz, 100.0);
+  ASSERT_TRUE(ParseInjection("forge:BASE_COMMAND@50", kProcs, &i, &error)) << error;
+  EXPECT_EQ(i.kind, Injection::Kind::kForge);
+  ASSERT_TRUE(ParseInjection("clock:ROBOT_STATE@4", kProcs, &i, &error)) << error;
+  EXPECT_EQ(i.kind, Injection::Kind::kClock);
+  EXPECT_DOUBLE_EQ(i.t, 4.0);
+  EXPECT_DOUBLE_EQ(i.offset_s, 1000.0);
+  ASSERT_TRUE(ParseInjection("clock:CAMERA@4,-30", kProcs, &i, &error)) << error;
+  EXPECT_DOUBLE_EQ(i.offset_s, -30.0);
+}
+
+// Every channel has a type: its valid message decodes with the stamp asked for, and its
+// malformed versions are many and none of them is the valid message.
+TEST(Inject, EveryChannelHasAValidAndMalformedDatagrams) {
+  for (const std::string& channel : InjectableChannels()) {
+    const auto valid = ValidDatagram(channel, 1234567);
+    ASSERT_GE(valid.size(), 16u) << channel;
+    const auto bad = MalformedDatagrams(channel);
+    EXPECT_GT(bad.size(), 50u) << channel;
+    for (const auto& b : bad) EXPECT_NE(b, valid) << channel;
+  }
+  robot_state_t s;
+  const auto bytes = ValidDatagram("ROBOT_STATE", 42'000'000);
+  ASSERT_EQ(s.decode(bytes.data(), 0, static_cast<int>(bytes.size())),
+            static_cast<int>(bytes.size()));
+  EXPECT_EQ(s.utime, 42'000'000);
+  EXPECT_TRUE(ValidDatagram("NO_SUCH_CHANNEL", 0).empty());
+}
+
+TEST(Inject, DescribesWhatTheReceiversDropped) {
+  Injection garbage, kill;
+  std::string error;
+  ASSERT_TRUE(ParseInjection("garbage:DETECTIONS@100", kProcs, &garbage, &error)) << error;
+  ASSERT_TRUE(ParseInjection("kill:sim@3", kProcs, &kill, &error)) << error;
+  ProcessCounters counters;
+  counters["supervisor"] = {{"DETECTIONS.decode_errors", 120}, {"DETECTIONS.rejected", 31},
+                            {"ROBOT_STATE.rejected", 0}};
+  counters["trunk_controller"] = {{"ROBOT_STATE.rejected", 2}};
+  counters["grasp_generator"] = {{"DETECTIONS.rejected", 4}};
+  EXPECT_EQ(DescribeDrops({garbage, kill}, counters),
+            "DETECTIONS: grasp_generator 0 decode errors + 4 rejected, supervisor 120 decode "
+            "errors + 31 rejected");
+  EXPECT_EQ(DescribeDrops({kill}, counters), "");
+  const std::string line = AddFaultFields("{\"a\":1}", {}, {}, {}, "X: y");
+  EXPECT_NE(line.find(",\"drops\":\"X: y\"}"), std::string::npos) << line;
+}
+
+TEST(Inject, SendsGarbageAtItsRateAndOneClockJumpAtItsTime) {
+  Injection garbage, clock;
+  std::string error;
+  ASSERT_TRUE(ParseInjection("garbage:HEARTBEAT@100", kProcs, &garbage, &error)) << error;
+  ASSERT_TRUE(ParseInjection("clock:ROBOT_STATE@2,500", kProcs, &clock, &error)) << error;
+  std::map<std::string, std::vector<std::vector<uint8_t>>> sent;
+  Injector injector({garbage, clock},
+                    [&](const std::string& ch, const std::vector<uint8_t>& b) {
+                      sent[ch].push_back(b);
+                    });
+  // 1.5 s of wall time in 10 ms polls, the sim at half speed.
+  for (int i = 0; i <= 150; ++i) injector.Poll(0.005 * i, {}, 100.0 + 0.01 * i);
+  EXPECT_NEAR(static_cast<double>(sent["HEARTBEAT"].size()), 151.0, 1.0);
+  EXPECT_TRUE(sent["ROBOT_STATE"].empty()) << "sim time 0.75 s < 2 s";
+  for (int i = 0; i < 10; ++i) injector.Poll(2.0 + 0.01 * i, {}, 102.0 + 0.01 * i);
+  ASSERT_EQ(sent["ROBOT_STATE"].size(), 1u) << "once";
+  robot_state_t s;
+  const auto& b = sent["ROBOT_STATE"][0];
+  ASSERT_GT(s.decode(b.data(), 0, static_cast<int>(b.size())), 0);
+  EXPECT_EQ(s.utime, 502'000'000);
+  EXPECT_TRUE(injector.results()[0].fired);
+  EXPECT_NE(injector.results()[0].detail.find("malformed datagrams"), std::string::npos);
+  EXPECT_EQ(injector.results()[1].detail, "one ROBOT_STATE stamped +500.000 s from the sim time");
 }
 
 TEST(Inject, RejectsBadSpecsWithAReason) {
@@ -48,7 +124,24 @@ TEST(Inject, RejectsBadSpecsWithAReason) {
             "--inject 'kill:sim@-1': the time must be a number of s of sim time >= 0, "
             "got '-1'");
   EXPECT_FALSE(ParseInjection("crash:sim@1", kProcs, &i, &error));
-  EXPECT_EQ(error, "--inject 'crash:sim@1': unknown kind 'crash' (kill, stop or loss)");
+  EXPECT_EQ(error,
+            "--inject 'crash:sim@1': unknown kind 'crash' (kill, stop, loss, garbage, forge or "
+            "clock)");
+  EXPECT_FALSE(ParseInjection("garbage:NOPE@100", kProcs, &i, &error));
+  EXPECT_NE(error.find("no channel 'NOPE' (one of ROBOT_STATE, LEG_COMMAND"), std::string::npos)
+      << error;
+  EXPECT_FALSE(ParseInjection("garbage:CAMERA@0", kProcs, &i, &error));
+  EXPECT_EQ(error,
+            "--inject 'garbage:CAMERA@0': the rate must be in (0, 10000] datagrams per s, got "
+            "'0'");
+  EXPECT_FALSE(ParseInjection("clock:ROBOT_STATE@3,0", kProcs, &i, &error));
+  EXPECT_EQ(error,
+            "--inject 'clock:ROBOT_STATE@3,0': the clock offset must be a nonzero number of s "
+            "(at most 1e9), got '0'");
+  EXPECT_FALSE(ParseInjection("forge:ROBOT_STATE", kProcs, &i, &error));
+  EXPECT_EQ(error,
+            "--inject 'forge:ROBOT_STATE': expected forge:CHANNEL@HZ (HZ datagrams per s of "
+            "wall time)");
   EXPECT_FALSE(ParseInjection("nonsense", kProcs, &i, &error));
 }
 

@@ -7,11 +7,11 @@
 // Offer(utime) accepts and moves the clock when
 //   - it is the first stamp (the clock is established by it),
 //   - it is within the tolerance (default 1 s) of the clock, ahead or behind,
-//   - it is within the tolerance of zero: the simulator restarts its clock at 0 on RESET and
-//     LOAD_SCENARIO (sim/DRIVER_CONTRACT.md, "Clock"),
 //   - or it is the third of consecutive rejected stamps that advance consistently (each within
 //     the tolerance after the one before): the driver's clock really jumped (this process was
-//     stopped for a while), and three messages in a row agree on it.
+//     stopped for a while) or restarted at 0 (the simulator on RESET and LOAD_SCENARIO,
+//     sim/DRIVER_CONTRACT.md, "Clock"), and three messages in a row agree on it. A single
+//     stamp near zero is not a restart: garbage stamped 0 at 100 Hz reset the clock each time.
 // Anything else is rejected with a reason and counted, and the clock does not move.
 // Every bus::Bus has one (Bus::clock()); Subscriber<robot_state_t> and Subscriber<camera_frame_t>
 // offer every stamp to it, so a process's controllers, schedulers and loop statistics never see

@@ -73,6 +73,16 @@ class Subscriber final : public CountedChannel {
     stamp_ahead_us_ = ahead_us;
   }
 
+  // Inputs from other processes carry the same robot clock. Once this process's clock is
+  // established (from its ROBOT_STATE or CAMERA), a message stamped more than `behind_us` before
+  // or `ahead_us` after it is refused and counted: a flood of garbage stamped 0 or 1000 s ahead
+  // never replaces the latest real message. Default: the clock's tolerance (1 s) both ways;
+  // a reply stamped with its request's time (GRASP_CANDIDATES) may be older.
+  void SetClockWindow(int64_t behind_us, int64_t ahead_us) {
+    clock_behind_us_ = behind_us;
+    clock_ahead_us_ = ahead_us;
+  }
+
   const std::string& channel() const override { return channel_; }
   const ChannelCounters& counters() const override { return counters_; }
   const std::string& last_error() const override { return last_error_; }
@@ -95,16 +105,40 @@ class Subscriber final : public CountedChannel {
     }
     // The driver's stamps keep the process's robot clock: one that jumps is refused, never
     // moves the clock, and never reaches a controller, scheduler or loop statistic.
+    // The driver's stream also only moves forward (sim/DRIVER_CONTRACT.md): a stamp not after
+    // this channel's latest is refused unless the clock just accepted a restart or a jump.
     if constexpr (std::is_same_v<Msg, robot_state_t> || std::is_same_v<Msg, camera_frame_t>) {
+      const int64_t resets = bus_.clock().restarts() + bus_.clock().jumps();
       if (!bus_.clock().Offer(scratch_.utime, &last_error_)) {
         last_error_ = std::string(Msg::getTypeName()) + ": " + last_error_;
         ++counters_.rejected;
         return;
       }
+      const bool clock_reset = bus_.clock().restarts() + bus_.clock().jumps() != resets;
+      if (!clock_reset && counters_.messages > 0 && scratch_.utime <= latest_.utime) {
+        last_error_ = std::string(Msg::getTypeName()) + ": utime " +
+                      std::to_string(scratch_.utime) + " is not after the latest (" +
+                      std::to_string(latest_.utime) + ")";
+        ++counters_.rejected;
+        return;
+      }
     }
-    if (stamp_now_ && !StampInWindow(scratch_.utime)) {
+    if (stamp_now_ && !StampInWindow(scratch_.utime, stamp_now_(), stamp_behind_us_,
+                                     stamp_ahead_us_, "the clock")) {
       ++counters_.rejected;
       return;
+    }
+    // Heartbeats may carry 0 (no state seen yet) and SIM_CONTROL is not on the robot clock.
+    if constexpr (!std::is_same_v<Msg, robot_state_t> && !std::is_same_v<Msg, camera_frame_t> &&
+                  !std::is_same_v<Msg, heartbeat_t> && !std::is_same_v<Msg, sim_control_t>) {
+      if (!stamp_now_ && bus_.clock().established() &&
+          !StampInWindow(scratch_.utime, bus_.clock().now_us(),
+                         clock_behind_us_ < 0 ? bus_.clock().tolerance_us() : clock_behind_us_,
+                         clock_ahead_us_ < 0 ? bus_.clock().tolerance_us() : clock_ahead_us_,
+                         "the robot clock")) {
+        ++counters_.rejected;
+        return;
+      }
     }
     // Rotate the three buffers without copying: scratch -> latest -> previous -> scratch.
     std::swap(previous_, latest_);
@@ -114,21 +148,20 @@ class Subscriber final : public CountedChannel {
     if (callback_) callback_(latest_);
   }
 
-  bool StampInWindow(int64_t utime) {
-    const int64_t now = stamp_now_();
+  bool StampInWindow(int64_t utime, int64_t now, int64_t behind_us, int64_t ahead_us,
+                     const char* clock_name) {
     // In unsigned arithmetic: any int64 stamp, INT64_MAX included, compares without overflow.
     const uint64_t ahead =
         utime > now ? static_cast<uint64_t>(utime) - static_cast<uint64_t>(now) : 0;
     const uint64_t behind =
         utime < now ? static_cast<uint64_t>(now) - static_cast<uint64_t>(utime) : 0;
-    if (ahead <= static_cast<uint64_t>(stamp_ahead_us_) &&
-        behind <= static_cast<uint64_t>(stamp_behind_us_))
+    if (ahead <= static_cast<uint64_t>(ahead_us) && behind <= static_cast<uint64_t>(behind_us))
       return true;
     last_error_ = std::string(Msg::getTypeName()) + ": utime " + std::to_string(utime) + " is " +
                   std::to_string(ahead > 0 ? ahead : behind) + " us " +
-                  (ahead > 0 ? "ahead of" : "behind") + " the clock (" + std::to_string(now) +
-                  "), outside the window of -" + std::to_string(stamp_behind_us_) + "/+" +
-                  std::to_string(stamp_ahead_us_) + " us";
+                  (ahead > 0 ? "ahead of " : "behind ") + clock_name + " (" +
+                  std::to_string(now) + "), outside the window of -" + std::to_string(behind_us) +
+                  "/+" + std::to_string(ahead_us) + " us";
     return false;
   }
 
@@ -147,6 +180,8 @@ class Subscriber final : public CountedChannel {
   std::function<int64_t()> stamp_now_;
   int64_t stamp_behind_us_ = 0;
   int64_t stamp_ahead_us_ = 0;
+  int64_t clock_behind_us_ = -1;  // < 0: the robot clock's tolerance
+  int64_t clock_ahead_us_ = -1;
 };
 
 }  // namespace quadsag::bus

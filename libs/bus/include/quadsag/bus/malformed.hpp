@@ -1,5 +1,6 @@
 #pragma once
-// Malformed versions of one encoded message, as a faulty or hostile sender would publish them:
+// Malformed versions of one encoded message, as a faulty or hostile sender would publish them
+// (the hostile-input tests and `sag run --inject garbage:...` send them):
 // truncated, wrong fingerprint, random garbage (with and without a valid fingerprint), and the
 // message with an int32 of -5, 0, 20,000,000 or INT32_MIN written at every offset (that hits
 // every string length and array count of the type) and a NaN or 1e300 double at every offset
