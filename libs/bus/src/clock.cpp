@@ -32,7 +32,7 @@ bool RobotClock::Offer(int64_t utime, std::string* why) {
     candidate_count_ = 0;
     return true;
   }
-  if (candidate_count_ > 0 && utime >= candidate_us_ && Near(utime, candidate_us_)) {
+  if (candidate_count_ > 0 && utime > candidate_us_ && Near(utime, candidate_us_)) {
     ++candidate_count_;
   } else {
     candidate_count_ = 1;

@@ -128,6 +128,35 @@ bool Validate(const robot_state_t& m, std::string* why) {
   return c.ok();
 }
 
+bool StateContinues(const robot_state_t& prev, const robot_state_t& next, std::string* why) {
+  const double dt = 1e-6 * static_cast<double>(next.utime - prev.utime);
+  if (!(dt > 0) || dt > 0.5) return true;
+  const auto fail = [&](const char* what, double moved, double limit) {
+    if (why != nullptr)
+      *why = std::string("robot_state_t: ") + what + " moved " + std::to_string(moved) +
+             " in " + std::to_string(dt * 1e3) + " ms (at most " + std::to_string(limit) +
+             "): not continuous with the state before";
+    return false;
+  };
+  const double dp = std::sqrt(std::pow(next.p_WB[0] - prev.p_WB[0], 2) +
+                              std::pow(next.p_WB[1] - prev.p_WB[1], 2) +
+                              std::pow(next.p_WB[2] - prev.p_WB[2], 2));
+  if (const double limit = 5.0 * dt + 0.02; dp > limit) return fail("p_WB", dp, limit);
+  double dot = 0;
+  for (int i = 0; i < 4; ++i) dot += prev.quat_WB[i] * next.quat_WB[i];
+  const double turned = 2.0 * std::acos(std::min(1.0, std::abs(dot)));
+  if (const double limit = 20.0 * dt + 0.05; turned > limit) return fail("quat_WB", turned, limit);
+  for (int i = 0; i < 12; ++i) {
+    const double d = std::abs(next.leg_q[i] - prev.leg_q[i]);
+    if (const double limit = 40.0 * dt + 0.05; d > limit) return fail("leg_q", d, limit);
+  }
+  for (int i = 0; i < 7; ++i) {
+    const double d = std::abs(std::remainder(next.arm_q[i] - prev.arm_q[i], 2.0 * M_PI));
+    if (const double limit = 20.0 * dt + 0.05; d > limit) return fail("arm_q", d, limit);
+  }
+  return true;
+}
+
 bool Validate(const leg_command_t& m, std::string* why) {
   Check c("leg_command_t", why);
   c.AbsMax("tau_ff", m.tau_ff, 12, kMaxFeedforwardTorque)

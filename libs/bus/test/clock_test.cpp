@@ -64,6 +64,10 @@ TEST(RobotClock, RestartAtZeroAndAConsistentJumpAreAccepted) {
     EXPECT_TRUE(clock.Offer(3'003'000 + 100 * i, &why));
   }
   EXPECT_EQ(clock.restarts(), 1);
+  // Repeats of one stamp (garbage stamped 0 between camera frames) never add up to a restart.
+  for (int i = 0; i < 6; ++i) EXPECT_FALSE(clock.Offer(0, &why)) << i;
+  EXPECT_TRUE(clock.Offer(3'003'950, &why));
+  EXPECT_EQ(clock.restarts(), 1);
   // Forged stamps interleaved with good ones never add up to a jump.
   for (int i = 0; i < 10; ++i) {
     EXPECT_FALSE(clock.Offer(900'000'000 + i, &why));

@@ -7,11 +7,12 @@
 // Offer(utime) accepts and moves the clock when
 //   - it is the first stamp (the clock is established by it),
 //   - it is within the tolerance (default 1 s) of the clock, ahead or behind,
-//   - or it is the third of consecutive rejected stamps that advance consistently (each within
-//     the tolerance after the one before): the driver's clock really jumped (this process was
-//     stopped for a while) or restarted at 0 (the simulator on RESET and LOAD_SCENARIO,
-//     sim/DRIVER_CONTRACT.md, "Clock"), and three messages in a row agree on it. A single
-//     stamp near zero is not a restart: garbage stamped 0 at 100 Hz reset the clock each time.
+//   - or it is the third of consecutive rejected stamps that advance consistently (each after,
+//     and within the tolerance of, the one before): the driver's clock really jumped (this
+//     process was stopped for a while) or restarted at 0 (the simulator on RESET and
+//     LOAD_SCENARIO, sim/DRIVER_CONTRACT.md, "Clock"), and three messages in a row agree on it.
+//     A single stamp near zero is not a restart, nor are repeats of one stamp: garbage stamped 0
+//     at 100 Hz, between camera frames at 15 Hz, reset the detector's clock.
 // Anything else is rejected with a reason and counted, and the clock does not move.
 // Every bus::Bus has one (Bus::clock()); Subscriber<robot_state_t> and Subscriber<camera_frame_t>
 // offer every stamp to it, so a process's controllers, schedulers and loop statistics never see

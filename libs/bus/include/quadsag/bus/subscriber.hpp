@@ -122,6 +122,23 @@ class Subscriber final : public CountedChannel {
         ++counters_.rejected;
         return;
       }
+      // A state must be one the robot can reach from the latest. Three in a row that continue
+      // each other are taken anyway: the robot was moved (a teleport in a test), or the latest
+      // was itself a forgery that slipped through first.
+      if constexpr (std::is_same_v<Msg, robot_state_t>) {
+        if (!clock_reset && counters_.messages > 0 &&
+            !StateContinues(latest_, scratch_, &last_error_)) {
+          const bool chained = detached_count_ > 0 && scratch_.utime > detached_.utime &&
+                               StateContinues(detached_, scratch_, nullptr);
+          detached_count_ = chained ? detached_count_ + 1 : 1;
+          detached_ = scratch_;
+          if (detached_count_ < kChainToAccept) {
+            ++counters_.rejected;
+            return;
+          }
+        }
+        detached_count_ = 0;
+      }
     }
     if (stamp_now_ && !StampInWindow(scratch_.utime, stamp_now_(), stamp_behind_us_,
                                      stamp_ahead_us_, "the clock")) {
@@ -180,6 +197,10 @@ class Subscriber final : public CountedChannel {
   std::function<int64_t()> stamp_now_;
   int64_t stamp_behind_us_ = 0;
   int64_t stamp_ahead_us_ = 0;
+  // Rejected states that continue each other (robot_state_t only; sized once, no allocation).
+  static constexpr int kChainToAccept = 3;
+  std::conditional_t<std::is_same_v<Msg, robot_state_t>, robot_state_t, char> detached_{};
+  int detached_count_ = 0;
   int64_t clock_behind_us_ = -1;  // < 0: the robot clock's tolerance
   int64_t clock_ahead_us_ = -1;
 };

@@ -23,6 +23,12 @@
 namespace quadsag::bus {
 
 bool Validate(const robot_state_t& m, std::string* why);
+// Whether `next` can follow `prev` (stamped before it) on a real robot: the base moved at most
+// 5 m/s and turned at most 20 rad/s, no leg joint faster than 40 rad/s nor arm joint (angles
+// compared on the circle: continuous joints wrap) faster than 20 rad/s since, plus a small
+// margin. Garbled or forged states that decode and pass Validate are caught here. Gaps over
+// 0.5 s are not judged (a paused driver). False with the first violation in *why.
+bool StateContinues(const robot_state_t& prev, const robot_state_t& next, std::string* why);
 bool Validate(const leg_command_t& m, std::string* why);
 bool Validate(const arm_command_t& m, std::string* why);
 bool Validate(const base_command_t& m, std::string* why);
