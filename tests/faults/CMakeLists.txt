@@ -38,14 +38,19 @@ if(BUILD_TESTING AND TARGET quadsag_run)
   # grasp 5.64-15.74 s (held from 15.74 s).
   set(APPROACH_T 3)
   set(GRASP_T 9)
+  # Bus faults: malformed ROBOT_STATE at 100 Hz (in every test run: it once made the robot fall),
+  # malformed CAMERA (it reset the detector's clock) and a ROBOT_STATE stamped 1000 s ahead.
   foreach(case
       "kill_trunk_in_approach|kill:trunk_controller@@APPROACH_T@"
-      "kill_supervisor_in_grasp|kill:supervisor@@GRASP_T@")
+      "garbage_robot_state|garbage:ROBOT_STATE@100"
+      "kill_supervisor_in_grasp|kill:supervisor@@GRASP_T@"
+      "garbage_camera|garbage:CAMERA@100"
+      "clock_robot_state|clock:ROBOT_STATE@@APPROACH_T@")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
     list(GET parts 1 spec)
     string(CONFIGURE "${spec}" spec @ONLY)
-    if(name STREQUAL "kill_trunk_in_approach")
+    if(name STREQUAL "kill_trunk_in_approach" OR name STREQUAL "garbage_robot_state")
       set(configurations "")
     else()
       set(configurations CONFIGURATIONS faults)

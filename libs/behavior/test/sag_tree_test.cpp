@@ -142,6 +142,7 @@ class SagTreeTest : public ::testing::Test {
   // The reply to request r (1-based): candidates #(10 r + 1..3), 2 cm apart around grasp_at.
   void MakeReply(const grasp_request_t& req, int r) {
     grasps.request_id = req.request_id;
+    grasps.utime = req.utime;  // the generator answers with the request's stamp
     grasps.success = grasp_reply_success && !failing_requests.count(r);
     grasps.num_grasps = 3;
     for (int i = 0; i < 3; ++i) {

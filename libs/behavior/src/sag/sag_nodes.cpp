@@ -691,6 +691,7 @@ class RequestGrasps : public StatefulActionNode {
     req.max_grasps = std::min(max_grasps, kMaxGrasps);
     ctx_->out->has_grasp_request = true;
     ctx_->pending_request_id = req.request_id;
+    ctx_->pending_request_utime = req.utime;
     ctx_->reply_received = false;
     return NodeStatus::kRunning;
   }

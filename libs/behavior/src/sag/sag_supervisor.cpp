@@ -214,7 +214,8 @@ void SagSupervisor::Absorb(const SagInputs& in) {
     }
   }
   if (in.grasp_candidates && c.pending_request_id != 0 && !c.reply_received &&
-      in.grasp_candidates->request_id == c.pending_request_id) {
+      in.grasp_candidates->request_id == c.pending_request_id &&
+      in.grasp_candidates->utime == c.pending_request_utime) {
     const grasp_candidates_t& g = *in.grasp_candidates;
     const int n =
         std::clamp(std::min<int>(g.num_grasps, static_cast<int>(g.grasps.size())), 0, kMaxGrasps);

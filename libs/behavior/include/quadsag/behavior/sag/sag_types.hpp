@@ -179,6 +179,9 @@ struct SagContext {
   // Grasp request / reply.
   int64_t next_request_id = 1;
   int64_t pending_request_id = 0;
+  // Its stamp: the generator answers with it, so a reply that only guessed the id (garbage
+  // on GRASP_CANDIDATES carrying a small id) is not taken.
+  int64_t pending_request_utime = 0;
   bool reply_received = false;
   bool reply_success = false;
   // The reply is kept apart until RequestGrasps takes it: a failed request keeps the selected
