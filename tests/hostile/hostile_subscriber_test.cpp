@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "quadsag/bus/malformed.hpp"
 #include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/malformed.hpp"
 #include "quadsag/bus/sample_messages.hpp"
 #include "quadsag/bus/subscriber.hpp"
 #include "quadsag/bus/validate.hpp"

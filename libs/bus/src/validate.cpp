@@ -133,8 +133,8 @@ bool StateContinues(const robot_state_t& prev, const robot_state_t& next, std::s
   if (!(dt > 0) || dt > 0.5) return true;
   const auto fail = [&](const char* what, double moved, double limit) {
     if (why != nullptr)
-      *why = std::string("robot_state_t: ") + what + " moved " + std::to_string(moved) +
-             " in " + std::to_string(dt * 1e3) + " ms (at most " + std::to_string(limit) +
+      *why = std::string("robot_state_t: ") + what + " moved " + std::to_string(moved) + " in " +
+             std::to_string(dt * 1e3) + " ms (at most " + std::to_string(limit) +
              "): not continuous with the state before";
     return false;
   };

@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "quadsag/testing/allocation_counter.hpp"
-
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +11,7 @@
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/sample_messages.hpp"
 #include "quadsag/bus/subscriber.hpp"
+#include "quadsag/testing/allocation_counter.hpp"
 
 namespace quadsag::bus {
 namespace {
@@ -92,7 +91,7 @@ TEST(BusRoundTrip, LatestBeforeGivesTheNewestMessageStampedEarlier) {
   EXPECT_EQ(sub.LatestBefore(1000), nullptr);
   ASSERT_TRUE(pub.Publish(samples::BaseCommand(4)));  // utime 4000
   bus->HandleAvailable();
-  EXPECT_EQ(sub.LatestBefore(4000), nullptr);          // an answer to the same state: not yet
+  EXPECT_EQ(sub.LatestBefore(4000), nullptr);  // an answer to the same state: not yet
   ASSERT_NE(sub.LatestBefore(4001), nullptr);
   EXPECT_EQ(sub.LatestBefore(4001)->utime, 4000);
   ASSERT_TRUE(pub.Publish(samples::BaseCommand(8)));  // utime 8000

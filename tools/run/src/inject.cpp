@@ -265,10 +265,9 @@ void Injector::PollBus(std::size_t k, double sim_t, double wall_now,
   if (st.sent < due) st.skipped += due - st.sent;  // skipped, not owed
   r.detail = inj.kind == Injection::Kind::kGarbage
                  ? std::to_string(st.sent) + " malformed datagrams (" +
-                       std::to_string(st.datagrams.size()) + " kinds) at " +
-                       Fixed(inj.rate_hz, 0) + " Hz"
-                 : std::to_string(st.sent) + " forged messages at " + Fixed(inj.rate_hz, 0) +
-                       " Hz";
+                       std::to_string(st.datagrams.size()) + " kinds) at " + Fixed(inj.rate_hz, 0) +
+                       " Hz"
+                 : std::to_string(st.sent) + " forged messages at " + Fixed(inj.rate_hz, 0) + " Hz";
 }
 
 bool Injector::SetUpLoss(std::string* error) {
@@ -375,10 +374,12 @@ std::string DescribeDrops(const std::vector<Injection>& injections,
       };
       const int64_t decode = get("decode_errors"), rejected = get("rejected");
       if (decode < 0 && rejected < 0) continue;  // not a receiver of this channel
-      per += (per.empty() ? "" : ", ") + process + " " + std::to_string(std::max<int64_t>(0, decode)) +
-             " decode errors + " + std::to_string(std::max<int64_t>(0, rejected)) + " rejected";
+      per += (per.empty() ? "" : ", ") + process + " " +
+             std::to_string(std::max<int64_t>(0, decode)) + " decode errors + " +
+             std::to_string(std::max<int64_t>(0, rejected)) + " rejected";
     }
-    out += (out.empty() ? "" : "; ") + channel + ": " + (per.empty() ? "no receiver reports it" : per);
+    out +=
+        (out.empty() ? "" : "; ") + channel + ": " + (per.empty() ? "no receiver reports it" : per);
   }
   return out;
 }

@@ -27,13 +27,13 @@ namespace quadsag::run {
 struct Injection {
   enum class Kind { kKill, kStop, kLoss, kGarbage, kForge, kClock };
   Kind kind = Kind::kKill;
-  std::string spec;     // as given
-  std::string process;  // kill, stop
-  std::string channel;  // garbage, forge, clock
-  double t = 0;         // s of sim time: kill, stop, clock
-  double duration = 0;  // s of wall time: stop
-  double percent = 0;   // loss
-  double rate_hz = 0;   // garbage, forge
+  std::string spec;        // as given
+  std::string process;     // kill, stop
+  std::string channel;     // garbage, forge, clock
+  double t = 0;            // s of sim time: kill, stop, clock
+  double duration = 0;     // s of wall time: stop
+  double percent = 0;      // loss
+  double rate_hz = 0;      // garbage, forge
   double offset_s = 1000;  // clock: the stamp's distance from the sim time
 };
 
@@ -107,8 +107,7 @@ class Injector {
 // ("{...}"), as flat values.
 std::string AddFaultFields(const std::string& json, const std::vector<InjectionResult>& injected,
                            const std::map<std::string, int>& restarts,
-                           const std::map<std::string, int>& stalls,
-                           const std::string& drops = "");
+                           const std::map<std::string, int>& stalls, const std::string& drops = "");
 
 // The latest heartbeat counters of each process (name -> counter -> value).
 using ProcessCounters = std::map<std::string, std::map<std::string, int64_t>>;

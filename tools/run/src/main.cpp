@@ -337,9 +337,9 @@ struct Listener {
     for (const auto& p : *processes) ours |= p == m->process;
     if (!ours) return;
     auto& values = (*counters)[m->process];
-    const int n = std::min<int>(m->num_counters, static_cast<int>(
-                                                     std::min(m->counter_names.size(),
-                                                              m->counter_values.size())));
+    const int n = std::min<int>(
+        m->num_counters,
+        static_cast<int>(std::min(m->counter_names.size(), m->counter_values.size())));
     for (int i = 0; i < n; ++i)
       values[m->counter_names[static_cast<std::size_t>(i)]] =
           m->counter_values[static_cast<std::size_t>(i)];
@@ -379,14 +379,14 @@ int Run(const RunOptions& opt) {
   // The run's JSON line; with faults injected or processes restarted, what happened to them.
   auto json = [&]() {
     const std::string line = ToJson(rec);
-    const bool faults = !opt.inject.empty() || (events && (!events->restarts().empty() ||
-                                                           !events->stalls().empty()));
+    const bool faults = !opt.inject.empty() ||
+                        (events && (!events->restarts().empty() || !events->stalls().empty()));
     if (!faults) return line;
-    return AddFaultFields(line, injector ? injector->results() : std::vector<InjectionResult>{},
-                          events ? events->restarts() : std::map<std::string, int>{},
-                          events ? events->stalls() : std::map<std::string, int>{},
-                          injector ? DescribeDrops(injector->injections(), heartbeat_counters)
-                                   : std::string());
+    return AddFaultFields(
+        line, injector ? injector->results() : std::vector<InjectionResult>{},
+        events ? events->restarts() : std::map<std::string, int>{},
+        events ? events->stalls() : std::map<std::string, int>{},
+        injector ? DescribeDrops(injector->injections(), heartbeat_counters) : std::string());
   };
   auto emit = [&](int code) {
     std::printf("%s\n", json().c_str());
@@ -440,12 +440,11 @@ int Run(const RunOptions& opt) {
       injections.push_back(inj);
     }
     // garbage, forge and clock send on the run's own bus, opened below.
-    injector.emplace(std::move(injections),
-                     [&inject_bus](const std::string& channel, const std::vector<uint8_t>& bytes) {
-                       if (inject_bus != nullptr)
-                         inject_bus->publish(channel, bytes.data(),
-                                             static_cast<unsigned>(bytes.size()));
-                     });
+    injector.emplace(std::move(injections), [&inject_bus](const std::string& channel,
+                                                          const std::vector<uint8_t>& bytes) {
+      if (inject_bus != nullptr)
+        inject_bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    });
   }
 
   // The run folder: what was run (scenario, graph) next to what happened (log, outputs).
@@ -494,8 +493,8 @@ int Run(const RunOptions& opt) {
         for (const auto& spec : opt.inject) {
           if (spec.rfind("loss:", 0) != 0) continue;
           // Datagram loss is set up on the namespace's own loopback only, never the host's.
-          rec.reason = "--inject " + spec + " needs the run's own network namespace (" + error +
-                       ")";
+          rec.reason =
+              "--inject " + spec + " needs the run's own network namespace (" + error + ")";
           std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
           return emit(1);
         }

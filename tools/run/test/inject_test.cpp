@@ -67,8 +67,8 @@ TEST(Inject, DescribesWhatTheReceiversDropped) {
   ASSERT_TRUE(ParseInjection("garbage:DETECTIONS@100", kProcs, &garbage, &error)) << error;
   ASSERT_TRUE(ParseInjection("kill:sim@3", kProcs, &kill, &error)) << error;
   ProcessCounters counters;
-  counters["supervisor"] = {{"DETECTIONS.decode_errors", 120}, {"DETECTIONS.rejected", 31},
-                            {"ROBOT_STATE.rejected", 0}};
+  counters["supervisor"] = {
+      {"DETECTIONS.decode_errors", 120}, {"DETECTIONS.rejected", 31}, {"ROBOT_STATE.rejected", 0}};
   counters["trunk_controller"] = {{"ROBOT_STATE.rejected", 2}};
   counters["grasp_generator"] = {{"DETECTIONS.rejected", 4}};
   EXPECT_EQ(DescribeDrops({garbage, kill}, counters),
@@ -85,10 +85,9 @@ TEST(Inject, SendsGarbageAtItsRateAndOneClockJumpAtItsTime) {
   ASSERT_TRUE(ParseInjection("garbage:HEARTBEAT@100", kProcs, &garbage, &error)) << error;
   ASSERT_TRUE(ParseInjection("clock:ROBOT_STATE@2,500", kProcs, &clock, &error)) << error;
   std::map<std::string, std::vector<std::vector<uint8_t>>> sent;
-  Injector injector({garbage, clock},
-                    [&](const std::string& ch, const std::vector<uint8_t>& b) {
-                      sent[ch].push_back(b);
-                    });
+  Injector injector({garbage, clock}, [&](const std::string& ch, const std::vector<uint8_t>& b) {
+    sent[ch].push_back(b);
+  });
   // 1.5 s of wall time in 10 ms polls, the sim at half speed.
   for (int i = 0; i <= 150; ++i) injector.Poll(0.005 * i, {}, 100.0 + 0.01 * i);
   EXPECT_NEAR(static_cast<double>(sent["HEARTBEAT"].size()), 151.0, 1.0);

@@ -176,9 +176,9 @@ class Subscriber final : public CountedChannel {
       return true;
     last_error_ = std::string(Msg::getTypeName()) + ": utime " + std::to_string(utime) + " is " +
                   std::to_string(ahead > 0 ? ahead : behind) + " us " +
-                  (ahead > 0 ? "ahead of " : "behind ") + clock_name + " (" +
-                  std::to_string(now) + "), outside the window of -" + std::to_string(behind_us) +
-                  "/+" + std::to_string(ahead_us) + " us";
+                  (ahead > 0 ? "ahead of " : "behind ") + clock_name + " (" + std::to_string(now) +
+                  "), outside the window of -" + std::to_string(behind_us) + "/+" +
+                  std::to_string(ahead_us) + " us";
     return false;
   }
 

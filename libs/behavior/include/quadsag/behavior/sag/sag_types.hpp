@@ -113,8 +113,7 @@ struct SagOptions {
     a->VisitOptional("empty_gripper_opening", &empty_gripper_opening, config::Bounds{0.0, 0.085});
     a->VisitOptional("target_moved_tolerance", &target_moved_tolerance, config::Bounds{0.01, 1.0});
     a->VisitOptional("target_moved_persist_s", &target_moved_persist_s, config::Bounds{0.0, 5.0});
-    a->VisitOptional("target_moved_cut_margin", &target_moved_cut_margin,
-                     config::Bounds{0.0, 1.0});
+    a->VisitOptional("target_moved_cut_margin", &target_moved_cut_margin, config::Bounds{0.0, 1.0});
     a->VisitOptional("reobserve_timeout_s", &reobserve_timeout_s, config::Bounds{0.1, 30.0});
     a->VisitOptional("hold_verify_s", &hold_verify_s, config::Bounds{0.0, 10.0});
     a->VisitOptional("close_view_max_shift", &close_view_max_shift, config::Bounds{0.0, 0.5});
