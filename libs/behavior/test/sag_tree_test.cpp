@@ -165,6 +165,18 @@ class SagTreeTest : public ::testing::Test {
     detections.p_W_target[1] = y;
     detections.p_W_target[2] = z;
   }
+  // Creates the supervisor and steps it into a long walk to the first grasp, the object seen
+  // where the grasp is; from then on its sightings are cut by the image's top edge.
+  bool WalkToTheGraspSeenCut() {
+    Create();
+    arm.object_visible = true;
+    SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
+    arm.blocked = {Cmd::BASE_MOVE_FORWARD_GRASP << 16};
+    const bool walking = StepUntilCommand(
+        "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11");
+    cut_by_border = true;
+    return walking;
+  }
   // Steps until the command is `line` (true) or max_steps pass.
   bool StepUntilCommand(const std::string& line, int max_steps = 2000) {
     for (int i = 0; i < max_steps; ++i) {
@@ -578,13 +590,7 @@ TEST_F(SagTreeTest, TargetMovedWhilePlacingReturnsToSearch) {
 // tolerance plus target_moved_cut_margin (7 + 10 cm); the same position seen whole is one.
 TEST_F(SagTreeTest, SightingsCutByTheImageBorderAreNotAMove) {
   options.target_moved_tolerance = 0.07;
-  Create();
-  arm.object_visible = true;
-  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
-  arm.blocked = {Cmd::BASE_MOVE_FORWARD_GRASP << 16};
-  ASSERT_TRUE(StepUntilCommand(
-      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11"));
-  cut_by_border = true;
+  ASSERT_TRUE(WalkToTheGraspSeenCut());
   SeeAt(grasp_at[0] + 0.10, grasp_at[1] + 0.05, grasp_at[2]);  // 11 cm off
   for (int i = 0; i < 100; ++i) ASSERT_EQ(StepOnce().phase, Phase::kGrasp) << i;
   SeeAt(grasp_at[0] + 0.16, grasp_at[1] + 0.05, grasp_at[2]);  // 16.8 cm: still within
@@ -602,13 +608,7 @@ TEST_F(SagTreeTest, SightingsCutByTheImageBorderAreNotAMove) {
 // An object pushed away while the hand is close, its box cut by the border (sag_0012: a
 // bottle sliding off under the camera), is still noticed once it is farther than the margin.
 TEST_F(SagTreeTest, AnObjectFarBeyondTheCutMarginMovedAlthoughCut) {
-  Create();
-  arm.object_visible = true;
-  SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
-  arm.blocked = {Cmd::BASE_MOVE_FORWARD_GRASP << 16};
-  ASSERT_TRUE(StepUntilCommand(
-      "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=MOVE_FORWARD_GRASP trot open grasp#11"));
-  cut_by_border = true;
+  ASSERT_TRUE(WalkToTheGraspSeenCut());
   SeeAt(grasp_at[0] + 0.20, grasp_at[1] + 0.05, grasp_at[2]);  // 20.6 cm > 7 + 10 cm
   int ticks = 0;
   ASSERT_TRUE(
