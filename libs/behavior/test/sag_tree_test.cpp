@@ -826,27 +826,19 @@ TEST_F(SagTreeTest, AStalledReachIsGivenUpAfterTheStallWindow) {
   SeeAt(grasp_at[0], grasp_at[1], grasp_at[2]);
   arm.blocked = {Cmd::ARM_GRASP_POSE};
   ASSERT_TRUE(StepUntilCommand("arm=GRASP_POSE base=ADJUST_PITCH open grasp#21"));
-  // grasp#21: the tool centre at grasp_at, approach along world x (identity orientation), the
-  // pre-grasp 10 cm above: the flange sits tool_centre_offset behind the tool centre.
-  const double back = options.tool_centre_offset;
-  arm.st.p_W_ee[0] = grasp_at[0] - back;
-  arm.st.p_W_ee[1] = grasp_at[1];
-  arm.st.p_W_ee[2] = grasp_at[2] + 0.10;
-  // Slow but coming closer to the grasp: 1.5 cm per second for 5 s.
+  // Slow but moving: 1.5 cm per second for 5 s.
   for (int i = 0; i < 250; ++i) {
-    arm.st.p_W_ee[2] -= 0.0003;
+    arm.st.p_W_ee[0] += 0.0003;
     ASSERT_EQ(StepOnce().command.arm_units, int32_t{Cmd::ARM_GRASP_POSE}) << i;
   }
-  // Then creeping sideways along the rim at the same speed: moving, but no closer to either
-  // goal; given up 3 s (150 ticks) after it last came 1 cm closer.
+  // Stalled: given up 3 s (150 ticks) after it last moved 1 cm.
   int ticks = 0;
   ASSERT_TRUE(StepUntil(
       [&](const SagOutputs& o) {
-        arm.st.p_W_ee[1] += 0.0003;
         return ++ticks, (o.command.arm_units & Cmd::ARM_GRASP_POSE) == 0;
       },
       600));
-  EXPECT_GE(ticks, 150 - 35);  // the best distance is up to 1 cm (33 ticks) behind
+  EXPECT_GE(ticks, 150 - 35);  // the anchor is up to 1 cm (33 ticks) behind
   EXPECT_LE(ticks, 151);
   EXPECT_EQ(arm.closes, 0);
   EXPECT_EQ(log.back(), "arm=VISUAL_SERVOING|WRIST_ADJUST_HEIGHT base=ADJUST_PITCH open grasp#21")

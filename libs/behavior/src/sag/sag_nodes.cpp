@@ -401,19 +401,19 @@ class TrackTarget : public ConditionNode {
   ResumeGap gap_;
 };
 
-// Beside ReachGrasp: fails when for `msec` (robot time) the end-effector has come no closer,
-// by `min_motion`, to either its pre-grasp or its grasp pose than it ever was in this reach:
-// the hand stopped against the object's rim or at a joint limit. Progress is measured towards
-// the goals, not as motion: a hand creeping sideways along a rim (1 cm every 2 s) still
-// stalls. Without it such a reach burned the whole reach timeout (12 s) pressing on the object;
-// failing early starts the next attempt from a fresh view. The pre-grasp wait (at most
-// pregrasp_max_wait, 2 s) is shorter than the window.
+// Beside ReachGrasp: fails when the end-effector has moved less than `min_motion` for `msec`
+// (robot time) while the reach is not done: the hand stopped against the object's rim or at a
+// joint limit. Without it such a reach burned the whole reach timeout (12 s) pressing on the
+// object; failing early starts the next attempt from a fresh view. The pre-grasp wait (at most
+// pregrasp_max_wait, 2 s) is shorter than the window. Motion, not progress towards the goal:
+// counted as progress (1 cm closer to the pre-grasp or grasp), the check gave up on hands that
+// settle slowly within 2-4 cm of the grasp and grasp in the end (sag_0180, sag_0193: the right
+// category fell to 14/16 in the 200-draw batch at 3898d76), and fixed nothing that failed.
 class ReachProgressing : public ConditionNode {
  public:
   ReachProgressing(const NodeConfig& c, SagContext* ctx) : ConditionNode(c), ctx_(ctx) {}
   static PortList ProvidedPorts() {
-    return {InputPort<double>("min_motion", 0.01,
-                              "m the end-effector must come closer to a goal per window"),
+    return {InputPort<double>("min_motion", 0.01, "m the end-effector must move per window"),
             InputPort<int>("msec", 3000, "the window; <= 0: never fails")};
   }
 
@@ -424,32 +424,23 @@ class ReachProgressing : public ConditionNode {
     if (!GetInput("min_motion", &min_motion) || !GetInput("msec", &msec)) {
       return NodeStatus::kFailure;
     }
-    if (gap_.Begins(ctx_->now_us)) progress_us_ = -1;  // a new reach
-    if (msec <= 0 || !ctx_->has_arm_status || !HasGrasp(*ctx_)) return NodeStatus::kSuccess;
-    const grasp_t& g = ctx_->grasps[static_cast<std::size_t>(ctx_->grasp_index)];
-    Eigen::Vector3d ee_pre, ee_grasp;
-    if (!FlangeAtTcp(*ctx_, g.p_W_pregrasp, &ee_pre) || !FlangeAtTcp(*ctx_, g.p_W_tcp, &ee_grasp)) {
+    if (gap_.Begins(ctx_->now_us)) anchor_us_ = -1;  // a new reach
+    if (msec <= 0 || !ctx_->has_arm_status) return NodeStatus::kSuccess;
+    const double* p = ctx_->arm_status.p_W_ee;
+    if (anchor_us_ < 0 ||
+        std::hypot(p[0] - anchor_[0], p[1] - anchor_[1], p[2] - anchor_[2]) > min_motion) {
+      anchor_ = {p[0], p[1], p[2]};
+      anchor_us_ = ctx_->now_us;
       return NodeStatus::kSuccess;
     }
-    const double* e = ctx_->arm_status.p_W_ee;
-    const Eigen::Vector3d p_ee(e[0], e[1], e[2]);
-    const double to_pre = (p_ee - ee_pre).norm(), to_grasp = (p_ee - ee_grasp).norm();
-    if (progress_us_ < 0 || to_pre < best_to_pre_ - min_motion ||
-        to_grasp < best_to_grasp_ - min_motion) {
-      best_to_pre_ = std::min(to_pre, progress_us_ < 0 ? to_pre : best_to_pre_);
-      best_to_grasp_ = std::min(to_grasp, progress_us_ < 0 ? to_grasp : best_to_grasp_);
-      progress_us_ = ctx_->now_us;
-      return NodeStatus::kSuccess;
-    }
-    return ctx_->now_us - progress_us_ < int64_t{msec} * 1000 ? NodeStatus::kSuccess
-                                                              : NodeStatus::kFailure;
+    return ctx_->now_us - anchor_us_ < int64_t{msec} * 1000 ? NodeStatus::kSuccess
+                                                            : NodeStatus::kFailure;
   }
 
  private:
   SagContext* ctx_;
-  double best_to_pre_ = 0;
-  double best_to_grasp_ = 0;
-  int64_t progress_us_ = -1;
+  std::array<double, 3> anchor_{};
+  int64_t anchor_us_ = -1;
   ResumeGap gap_;
 };
 
