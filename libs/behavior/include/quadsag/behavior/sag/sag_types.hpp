@@ -172,8 +172,9 @@ struct SagContext {
   std::array<double, 3> p_W_target{};
   int64_t target_3d_us = -1;
   // Its detection box clear of the image border: a box cut by the border gives a biased
-  // centroid (a lying bottle's sliver at the top edge read 10 cm off), so the checks that
-  // compare positions (moved, tracked) skip such sightings.
+  // centroid (a lying bottle's sliver at the top edge read 10 cm off), so the grasp reference
+  // and the closed-loop reach skip such sightings, and the moved check allows them
+  // target_moved_cut_margin more.
   bool target_3d_whole = false;
   // Grasp request / reply.
   int64_t next_request_id = 1;
