@@ -26,10 +26,20 @@ void RobotClock::Explain(int64_t utime, std::string* why) const {
 }
 
 bool RobotClock::Offer(int64_t utime, std::string* why) {
-  if (!established_ || Near(utime, now_us_)) {
+  if (!established_) {
     established_ = true;
     now_us_ = utime;
-    candidate_count_ = 0;
+    return true;
+  }
+  if (Near(utime, now_us_)) {
+    // The clock never moves back: garbage stamped 0 taken while the clock was at 1.0 s moved it
+    // to 0, so the real 1.001 s was "ahead beyond the tolerance", and more zeros kept resetting
+    // the chain that would have taken it back (a lockstep mission froze at 1 s). Only a stamp
+    // that moves the clock ends a chain of candidates.
+    if (utime >= now_us_) {
+      now_us_ = utime;
+      candidate_count_ = 0;
+    }
     return true;
   }
   if (candidate_count_ > 0 && utime > candidate_us_ && Near(utime, candidate_us_)) {

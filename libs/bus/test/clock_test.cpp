@@ -83,6 +83,31 @@ TEST(RobotClock, RestartAtZeroAndAConsistentJumpAreAccepted) {
   EXPECT_EQ(forged.now_us(), 2'002'000);
 }
 
+TEST(RobotClock, AStampBehindTheClockNeverMovesItBack) {
+  RobotClock clock;
+  std::string why;
+  ASSERT_TRUE(clock.Offer(999'000, &why));
+  // Within the tolerance behind: accepted, but the clock stays where it is.
+  EXPECT_TRUE(clock.Offer(0, &why));
+  EXPECT_EQ(clock.now_us(), 999'000);
+  // The CI failure: the clock at exactly 1 s and garbage stamped 0 between the real states.
+  // Had the zeros moved the clock to 0, no real state after 1 s would ever be taken again.
+  ASSERT_TRUE(clock.Offer(1'000'000, &why));
+  for (int i = 1; i <= 20; ++i) {
+    clock.Offer(0, &why);  // taken (not moving the clock) within 1 s; a lone candidate after
+    EXPECT_TRUE(clock.Offer(1'000'000 + 1000 * i, &why)) << i << ": " << why;
+  }
+  EXPECT_EQ(clock.now_us(), 1'020'000);
+  EXPECT_EQ(clock.restarts() + clock.jumps(), 0);
+  // A stamp behind the clock does not break a chain of candidates of a real jump either.
+  EXPECT_FALSE(clock.Offer(5'000'000, &why));
+  EXPECT_FALSE(clock.Offer(5'001'000, &why));
+  EXPECT_TRUE(clock.Offer(900'000, &why));
+  EXPECT_TRUE(clock.Offer(5'002'000, &why));
+  EXPECT_EQ(clock.jumps(), 1);
+  EXPECT_EQ(clock.now_us(), 5'002'000);
+}
+
 TEST(RobotClock, StateSubscribersRefuseAndCountJumpedStamps) {
   auto bus = Bus::Open("memq://", nullptr);
   ASSERT_NE(bus, nullptr);
@@ -199,6 +224,25 @@ TEST(RobotClock, StateStampsOnlyMoveForward) {
   EXPECT_EQ(seen, expected);
   EXPECT_EQ(bus->clock().restarts(), 0);
   EXPECT_EQ(sub.counters().rejected, 10u);
+  // Across the clock's first second, with a state stamped 0 after every real one (garbage at
+  // 100 Hz while a lockstep simulator waits): every real state is still taken.
+  auto bus2 = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus2, nullptr);
+  std::vector<int64_t> seen2;
+  Subscriber<robot_state_t> sub2(*bus2, "ROBOT_STATE", 200,
+                                 [&](const robot_state_t& s) { seen2.push_back(s.utime); });
+  Publisher<robot_state_t> pub2(*bus2, "ROBOT_STATE");
+  robot_state_t zero = samples::RobotState();
+  zero.utime = 0;
+  for (int i = 1; i <= 1200; ++i) {
+    m.utime = 1000 * i;
+    ASSERT_TRUE(pub2.Publish(m));
+    ASSERT_TRUE(pub2.Publish(zero));
+    bus2->HandleAvailable();
+  }
+  ASSERT_EQ(seen2.size(), 1200u);
+  EXPECT_EQ(seen2.back(), 1'200'000);
+  EXPECT_EQ(bus2->clock().now_us(), 1'200'000);
   // A real restart (RESET): the third state from zero is taken.
   for (int64_t t : {int64_t{0}, int64_t{1000}, int64_t{2000}, int64_t{3000}}) {
     m.utime = t;

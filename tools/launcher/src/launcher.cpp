@@ -246,7 +246,9 @@ bool Runner::Setup() {
   if (options_.record) {
     Proc p;
     p.spec.name = "lcm-logger";
-    p.spec.command = {"lcm-logger", "--quiet", "--lcm-url=" + options_.lcm_url,
+    // The run folder is this run's: an earlier run's bus.lcmlog in it is replaced, as the process
+    // logs are (lcm-logger without --force exits and the run is silently not recorded).
+    p.spec.command = {"lcm-logger", "--quiet", "--force", "--lcm-url=" + options_.lcm_url,
                       options_.run_dir + "/bus.lcmlog"};
     p.is_logger = true;
     p.schedule = std::make_unique<RestartSchedule>(RestartPolicy{});

@@ -6,7 +6,8 @@
 //
 // Offer(utime) accepts and moves the clock when
 //   - it is the first stamp (the clock is established by it),
-//   - it is within the tolerance (default 1 s) of the clock, ahead or behind,
+//   - it is within the tolerance (default 1 s) of the clock, ahead or behind (one behind is
+//     accepted but never moves the clock back),
 //   - or it is the third of consecutive rejected stamps that advance consistently (each after,
 //     and within the tolerance of, the one before): the driver's clock really jumped (this
 //     process was stopped for a while) or restarted at 0 (the simulator on RESET and
