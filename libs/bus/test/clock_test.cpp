@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <vector>
 
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
@@ -198,59 +200,63 @@ TEST(RobotClock, OtherInputsOutsideTheClockWindowAreRefused) {
   EXPECT_EQ(replies.counters().rejected, 1u);
 }
 
+// A memq bus with a ROBOT_STATE publisher and a subscriber recording the stamps it takes.
+struct StateStream {
+  std::unique_ptr<Bus> bus = Bus::Open("memq://", nullptr);
+  std::vector<int64_t> seen;
+  Subscriber<robot_state_t> sub{*bus, "ROBOT_STATE", 200,
+                                [this](const robot_state_t& m) { seen.push_back(m.utime); }};
+  Publisher<robot_state_t> pub{*bus, "ROBOT_STATE"};
+};
+
 // Garbage ROBOT_STATE stamped 0 among the driver's 1 kHz stream, and one stamped a little
 // back: none reaches the controller, and the clock never restarts.
 TEST(RobotClock, StateStampsOnlyMoveForward) {
-  auto bus = Bus::Open("memq://", nullptr);
-  ASSERT_NE(bus, nullptr);
-  std::vector<int64_t> seen;
-  Subscriber<robot_state_t> sub(*bus, "ROBOT_STATE", 200,
-                                [&](const robot_state_t& m) { seen.push_back(m.utime); });
-  Publisher<robot_state_t> pub(*bus, "ROBOT_STATE");
+  StateStream s;
   robot_state_t m = samples::RobotState();
   std::vector<int64_t> expected;
   for (int i = 0; i < 30; ++i) {
     m.utime = 5'000'000 + 1000 * i;
     expected.push_back(m.utime);
-    ASSERT_TRUE(pub.Publish(m));
-    bus->HandleAvailable();
+    ASSERT_TRUE(s.pub.Publish(m));
+    s.bus->HandleAvailable();
     if (i % 3 == 0) {
       robot_state_t junk = samples::RobotState(7);
       junk.utime = i % 2 == 0 ? 0 : m.utime - 500;
-      ASSERT_TRUE(pub.Publish(junk));
-      bus->HandleAvailable();
+      ASSERT_TRUE(s.pub.Publish(junk));
+      s.bus->HandleAvailable();
     }
   }
-  EXPECT_EQ(seen, expected);
-  EXPECT_EQ(bus->clock().restarts(), 0);
-  EXPECT_EQ(sub.counters().rejected, 10u);
-  // Across the clock's first second, with a state stamped 0 after every real one (garbage at
-  // 100 Hz while a lockstep simulator waits): every real state is still taken.
-  auto bus2 = Bus::Open("memq://", nullptr);
-  ASSERT_NE(bus2, nullptr);
-  std::vector<int64_t> seen2;
-  Subscriber<robot_state_t> sub2(*bus2, "ROBOT_STATE", 200,
-                                 [&](const robot_state_t& s) { seen2.push_back(s.utime); });
-  Publisher<robot_state_t> pub2(*bus2, "ROBOT_STATE");
+  EXPECT_EQ(s.seen, expected);
+  EXPECT_EQ(s.bus->clock().restarts(), 0);
+  EXPECT_EQ(s.sub.counters().rejected, 10u);
+  // A real restart (RESET): the third state from zero is taken.
+  for (int64_t t : {int64_t{0}, int64_t{1000}, int64_t{2000}, int64_t{3000}}) {
+    m.utime = t;
+    ASSERT_TRUE(s.pub.Publish(m));
+    s.bus->HandleAvailable();
+  }
+  EXPECT_EQ(s.seen.back(), 3000);
+  EXPECT_EQ(s.bus->clock().restarts(), 1);
+}
+
+// Across the clock's first second, with a state stamped 0 after every real one (garbage at
+// 100 Hz while a lockstep simulator waits; CI's faults_garbage_robot_state): every real state
+// is still taken.
+TEST(RobotClock, StatesStampedZeroAcrossTheFirstSecondKeepNoRealStateOut) {
+  StateStream s;
+  robot_state_t m = samples::RobotState();
   robot_state_t zero = samples::RobotState();
   zero.utime = 0;
   for (int i = 1; i <= 1200; ++i) {
     m.utime = 1000 * i;
-    ASSERT_TRUE(pub2.Publish(m));
-    ASSERT_TRUE(pub2.Publish(zero));
-    bus2->HandleAvailable();
+    ASSERT_TRUE(s.pub.Publish(m));
+    ASSERT_TRUE(s.pub.Publish(zero));
+    s.bus->HandleAvailable();
   }
-  ASSERT_EQ(seen2.size(), 1200u);
-  EXPECT_EQ(seen2.back(), 1'200'000);
-  EXPECT_EQ(bus2->clock().now_us(), 1'200'000);
-  // A real restart (RESET): the third state from zero is taken.
-  for (int64_t t : {int64_t{0}, int64_t{1000}, int64_t{2000}, int64_t{3000}}) {
-    m.utime = t;
-    ASSERT_TRUE(pub.Publish(m));
-    bus->HandleAvailable();
-  }
-  EXPECT_EQ(seen.back(), 3000);
-  EXPECT_EQ(bus->clock().restarts(), 1);
+  ASSERT_EQ(s.seen.size(), 1200u);
+  EXPECT_EQ(s.seen.back(), 1'200'000);
+  EXPECT_EQ(s.bus->clock().now_us(), 1'200'000);
 }
 
 TEST(LoopStats, AJumpedStampIsADiscontinuityNotAPeriod) {
