@@ -16,6 +16,7 @@ ArmControllerNode::ArmControllerNode(bus::Bus& bus, const model::ArmModel& arm,
       status_pub_(bus, ch::kArmStatus),
       detections_(bus, ch::kDetections, 16),
       sag_(bus, ch::kSagCommand, 16),
+      estop_(bus, bus::EstopRole::kNode, "arm_controller"),
       state_(bus, ch::kRobotState, 200, [this](const robot_state_t& s) { OnState(s); }),
       heartbeat_(bus, "arm_controller", options.heartbeat_hz),
       loop_stats_(1e3),
@@ -33,6 +34,7 @@ ArmControllerNode::ArmControllerNode(bus::Bus& bus, const model::ArmModel& arm,
   heartbeat_.TrackCounter("no_command_ticks", &no_command_ticks_);
   heartbeat_.TrackCounter("stale_detection_ticks", &stale_detections_);
   heartbeat_.TrackLoop(&loop_stats_);
+  estop_.Track(&heartbeat_);
   heartbeat_.SetState(heartbeat_t::RUNNING);
 }
 
@@ -45,7 +47,8 @@ void ArmControllerNode::OnState(const robot_state_t& state) {
   const sag_command_t* sag = sag_.LatestBefore(state.utime);
   static const sag_command_t kNoCommand{};
   const arm_control::ArmControllerOutput& out =
-      controller_.Step(state, det, sag != nullptr ? *sag : kNoCommand, state.utime);
+      estop_.engaged() ? controller_.Estop(state)
+                       : controller_.Step(state, det, sag != nullptr ? *sag : kNoCommand, state.utime);
   ++states_;
   // ARM_COMMAND last: the simulator steps once it has it, and the base command and status must
   // be on the bus before the next state.
@@ -72,6 +75,9 @@ void ArmControllerNode::Poll(int64_t now_us) {
     stale_holds_ = controller_.counters().stale_state_holds;
     last_hold_wall_us_ = now_us;
     heartbeat_.SetState(heartbeat_t::DEGRADED, "ROBOT_STATE stale: holding the arm");
+  } else if (estop_.engaged()) {
+    if (heartbeat_.state() != heartbeat_t::FAULT)
+      heartbeat_.SetState(heartbeat_t::FAULT, estop_.latch().Describe() + ": damping");
   } else if (last_state_wall_us_ >= 0 && now_us - last_state_wall_us_ <= timeout_us &&
              heartbeat_.state() != heartbeat_t::RUNNING) {
     heartbeat_.SetState(heartbeat_t::RUNNING);

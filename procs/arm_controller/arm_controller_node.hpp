@@ -2,7 +2,8 @@
 // The arm controller process without its main(): every ROBOT_STATE runs ArmController::Step and
 // publishes ARM_COMMAND stamped with that state's utime (the lockstep simulator waits for it),
 // BASE_COMMAND and ARM_STATUS at their robot-clock rates. DETECTIONS and SAG_COMMAND are kept
-// as latest values. When ROBOT_STATE stops (wall clock), the arm is held with damping.
+// as latest values. When ROBOT_STATE stops (wall clock), the arm is held with damping. E-stop
+// engaged: damping-only commands (ArmController::Estop) answer each state, so lockstep goes on.
 #include <cstdint>
 
 #include "quadsag/arm_command_t.hpp"
@@ -10,6 +11,7 @@
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/base_command_t.hpp"
 #include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/estop.hpp"
 #include "quadsag/bus/heartbeat.hpp"
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
@@ -51,6 +53,7 @@ class ArmControllerNode {
   bus::Publisher<arm_status_t> status_pub_;
   bus::Subscriber<detections_t> detections_;
   bus::Subscriber<sag_command_t> sag_;
+  bus::Estop estop_;
   bus::Subscriber<robot_state_t> state_;
   bus::HeartbeatPublisher heartbeat_;
   bus::LoopStats loop_stats_;

@@ -101,6 +101,13 @@ int main(int argc, char** argv) {
   }
   quadsag::supervisor::SupervisorNode node(*bus, std::move(sag));
   if (reach_filter) node.SetGraspFilter(std::move(reach_filter));
+  // After an E-stop the mission starts over from a fresh search (the file loaded once already).
+  node.SetRestartFactory([options, tree_file] {
+    std::string why;
+    auto fresh = quadsag::behavior::sag::SagSupervisor::CreateFromFile(options, tree_file, &why);
+    if (!fresh) std::fprintf(stderr, "supervisor: restart after the E-stop failed: %s\n", why.c_str());
+    return fresh;
+  });
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   std::fprintf(stderr, "supervisor: target '%s', tree %s, bus %s\n", options.target_class.c_str(),

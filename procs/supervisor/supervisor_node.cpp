@@ -1,5 +1,7 @@
 #include "supervisor_node.hpp"
 
+#include <cstdio>
+
 #include "quadsag/bus/channels.hpp"
 
 namespace quadsag::supervisor {
@@ -20,6 +22,7 @@ SupervisorNode::SupervisorNode(bus::Bus& bus, std::unique_ptr<behavior::sag::Sag
       detector_target_(bus, ch::kDetectorTarget, 512),
       bt_status_(bus, ch::kBtStatus, 64 * 1024),
       heartbeat_(bus, "supervisor"),
+      estop_(bus, bus::EstopRole::kNode, "supervisor"),
       robot_state_(bus, ch::kRobotState, 2000,
                    [this](const robot_state_t& s) { OnRobotState(s); }) {
   // A reply carries its request's stamp: it may be as old as the reply timeout allows (the id
@@ -32,6 +35,8 @@ SupervisorNode::SupervisorNode(bus::Bus& bus, std::unique_ptr<behavior::sag::Sag
   heartbeat_.Track(sag_command_);
   heartbeat_.Track(bt_status_);
   heartbeat_.TrackLoop(&stats_);
+  estop_.Track(&heartbeat_);
+  heartbeat_.TrackCounter("estop_restarts", &restarts_);
   heartbeat_.SetState(heartbeat_t::RUNNING);
   bt_msg_.tree_id = sag_->tree().id();
 }
@@ -39,6 +44,30 @@ SupervisorNode::SupervisorNode(bus::Bus& bus, std::unique_ptr<behavior::sag::Sag
 void SupervisorNode::OnRobotState(const robot_state_t& state) {
   if (!scheduler_.Due(state.utime)) return;
   const bus::ComputeTimer timer;
+  if (estop_.TakeEngaged()) {
+    std::fprintf(stderr, "supervisor: %s: mission stopped\n", estop_.latch().Describe().c_str());
+    heartbeat_.SetState(heartbeat_t::FAULT, estop_.latch().Describe() + ": mission stopped");
+  }
+  if (estop_.engaged()) {
+    AnswerDuringEstop(state);
+    stats_.Record(state.utime, timer.ElapsedUs());
+    heartbeat_.Update(state.utime);
+    return;
+  }
+  if (estop_.TakeReleased()) {
+    // A new tree: the old one's timers ran on through the stop and its plan is stale.
+    if (restart_) {
+      if (auto fresh = restart_()) {
+        sag_ = std::move(fresh);
+        bt_msg_.tree_id = sag_->tree().id();
+        filtered_request_id_ = filtered_utime_ = -1;
+        ++restarts_;
+      }
+    }
+    std::fprintf(stderr, "supervisor: E-stop released: %s\n",
+                 restart_ ? "the mission starts over" : "the mission goes on");
+    heartbeat_.SetState(heartbeat_t::RUNNING);
+  }
   behavior::sag::SagInputs in;
   in.robot_state = &state;
   // Inputs other processes computed from this same state are a race: use those from before.
@@ -57,6 +86,21 @@ void SupervisorNode::OnRobotState(const robot_state_t& state) {
   ++ticks_;
   stats_.Record(state.utime, timer.ElapsedUs());
   heartbeat_.Update(state.utime);
+}
+
+void SupervisorNode::AnswerDuringEstop(const robot_state_t& state) {
+  idle_.utime = state.utime;
+  ++idle_.sequence;
+  idle_.arm_units = idle_.base_units = 0;
+  sag_command_.Publish(idle_);
+  ++ticks_;
+  if (state.utime - last_bt_status_utime_ < 1'000'000 && bt_msg_.phase == "estop") return;
+  last_bt_status_utime_ = state.utime;
+  bt_msg_.utime = state.utime;
+  bt_msg_.phase = "estop";
+  bt_msg_.num_transitions = 0;
+  bt_msg_.transitions.clear();
+  bt_status_.Publish(bt_msg_);
 }
 
 int FilterGraspCandidates(const grasp_candidates_t& reply, const robot_state_t& state,

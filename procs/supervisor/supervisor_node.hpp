@@ -1,7 +1,9 @@
 #pragma once
 // The supervisor process shell: decodes the inputs, calls SagSupervisor::Step at 50 Hz on the
 // robot clock (ROBOT_STATE utime) and encodes SAG_COMMAND, GRASP_REQUEST, DETECTOR_TARGET,
-// BT_STATUS and HEARTBEAT.
+// BT_STATUS and HEARTBEAT. E-stop engaged: the tree is not ticked; each tick answers with a
+// SAG_COMMAND that runs no unit (lockstep goes on) and BT_STATUS says phase "estop". Released,
+// the mission starts over from a fresh search (a new tree from the restart factory).
 #include <functional>
 #include <memory>
 #include <string>
@@ -10,6 +12,7 @@
 #include "quadsag/behavior/sag/sag_supervisor.hpp"
 #include "quadsag/bt_status_t.hpp"
 #include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/estop.hpp"
 #include "quadsag/bus/heartbeat.hpp"
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
@@ -40,6 +43,12 @@ class SupervisorNode {
   // Candidates the filter refuses are removed from each GRASP_CANDIDATES reply before the tree
   // sees it (order kept); a reply left empty becomes a failure naming the first refusal.
   void SetGraspFilter(GraspFilter filter) { grasp_filter_ = std::move(filter); }
+  // Makes the supervisor a mission starts over with after an E-stop (without one, the tree
+  // goes on where it stopped).
+  using Factory = std::function<std::unique_ptr<behavior::sag::SagSupervisor>()>;
+  void SetRestartFactory(Factory make) { restart_ = std::move(make); }
+  int64_t restarts() const { return restarts_; }
+  bool estop_engaged() const { return estop_.engaged(); }
   int64_t grasps_filtered_out() const { return grasps_filtered_out_; }
 
   int64_t ticks() const { return ticks_; }
@@ -49,6 +58,7 @@ class SupervisorNode {
  private:
   void OnRobotState(const robot_state_t& state);
   void PublishBtStatus(const behavior::sag::SagOutputs& out, int64_t utime);
+  void AnswerDuringEstop(const robot_state_t& state);
 
   bus::Bus& bus_;
   std::unique_ptr<behavior::sag::SagSupervisor> sag_;
@@ -62,6 +72,7 @@ class SupervisorNode {
   bus::Publisher<detector_target_t> detector_target_;
   bus::Publisher<bt_status_t> bt_status_;
   bus::HeartbeatPublisher heartbeat_;
+  bus::Estop estop_;
   bus::Subscriber<robot_state_t> robot_state_;  // last: its callback uses everything above
   const grasp_candidates_t* FilterGrasps(const grasp_candidates_t* reply,
                                          const robot_state_t& state);
@@ -71,6 +82,9 @@ class SupervisorNode {
   int64_t filtered_utime_ = -1;
   int64_t grasps_filtered_out_ = 0;
   bt_status_t bt_msg_{};
+  Factory restart_;
+  int64_t restarts_ = 0;
+  sag_command_t idle_{};  // answers during an E-stop: no unit
   int64_t ticks_ = 0;
   int64_t last_bt_status_utime_ = 0;
 };

@@ -12,12 +12,14 @@ TrunkControllerNode::TrunkControllerNode(bus::Bus& bus, const model::RobotDescri
       leg_publisher_(bus, bus::channels::kLegCommand),
       command_subscriber_(bus, bus::channels::kBaseCommand, 50),
       heartbeat_(bus, "trunk_controller"),
+      estop_(bus, bus::EstopRole::kNode, "trunk_controller"),
       state_subscriber_(bus, bus::channels::kRobotState, 2000,
                         [this](const robot_state_t& s) { OnState(s); }) {
   heartbeat_.Track(state_subscriber_);
   heartbeat_.Track(command_subscriber_);
   heartbeat_.Track(leg_publisher_);
   heartbeat_.TrackLoop(&stats_);
+  estop_.Track(&heartbeat_);
   heartbeat_.SetState(heartbeat_t::STARTING, "waiting for ROBOT_STATE");
 }
 
@@ -31,7 +33,12 @@ void TrunkControllerNode::OnState(const robot_state_t& state) {
   // The arm controller's answer to this same state may or may not have arrived: use the one
   // from before it, so runs are reproducible.
   const base_command_t* before = command_subscriber_.LatestBefore(state.utime);
-  const base_command_t& command = before != nullptr ? *before : none;
+  // Released from an E-stop: start over, as a restarted controller would (stand up first).
+  if (estop_.TakeReleased()) controller_.Reset();
+  base_command_t damp{};
+  damp.utime = state.utime;
+  damp.gait = base_command_t::GAIT_DAMP;
+  const base_command_t& command = estop_.engaged() ? damp : before != nullptr ? *before : none;
   leg_command_t cmd = controller_.Step(state, command, state.utime);
   cmd.utime = state.utime;
   if (leg_publisher_.Publish(cmd)) ++commands_sent_;
@@ -41,9 +48,17 @@ void TrunkControllerNode::OnState(const robot_state_t& state) {
 
 void TrunkControllerNode::UpdateHealth() {
   const locomotion::TrunkControllerStatus& s = controller_.status();
-  if (reported_once_ && s.mode == reported_mode_) return;  // SetState allocates: on change only
+  const bool estop = estop_.engaged();
+  // SetState allocates: on change only.
+  if (reported_once_ && s.mode == reported_mode_ && estop == reported_estop_) return;
   reported_once_ = true;
   reported_mode_ = s.mode;
+  reported_estop_ = estop;
+  if (estop) {
+    heartbeat_.SetState(heartbeat_t::FAULT, estop_.latch().Describe() + ": damping");
+    heartbeat_.Update(latest_utime_, /*force=*/true);
+    return;
+  }
   switch (s.mode) {
     case locomotion::ControllerMode::kStand:
     case locomotion::ControllerMode::kTrot:

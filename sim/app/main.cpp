@@ -2,7 +2,7 @@
 //   quadsag_simulator --scenario configs/scenarios/bottle_ground.yaml [--seed N] [--realtime|--lockstep]
 //               [--config configs/sim/sim.yaml] [--robot configs/robot/robot.yaml]
 //               [--duration S] [--lcm-url URL] [--no-camera] [--camera-fps F]
-//               [--state-decimation N] [--no-watchdog]
+//               [--state-decimation N] [--no-watchdog] [--no-estop]
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +24,7 @@ void Usage() {
                "usage: quadsag_simulator --scenario FILE [--seed N] [--realtime|--lockstep]\n"
                "                         [--config FILE] [--robot FILE] [--duration S] [--lcm-url URL]\n"
                "                         [--no-camera] [--camera-fps F] [--state-decimation N]\n"
-               "                         [--no-watchdog]\n");
+               "                         [--no-watchdog] [--no-estop]\n");
 }
 
 }  // namespace
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   std::optional<uint64_t> seed;
   double duration = 0, camera_fps = 0;
   int decimation = 0;
-  bool no_camera = false, no_watchdog = false;
+  bool no_camera = false, no_watchdog = false, no_estop = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
       else if (a == "--camera-fps") camera_fps = std::stod(next());
       else if (a == "--state-decimation") decimation = std::stoi(next());
       else if (a == "--no-watchdog") no_watchdog = true;
+      else if (a == "--no-estop") no_estop = true;
       else if (a == "--help" || a == "-h") {
         Usage();
         return 0;
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
   if (camera_fps > 0) options.camera.fps = camera_fps;
   if (decimation > 0) options.state_decimation = decimation;
   if (no_watchdog) options.watchdog_enabled = false;
+  if (no_estop) options.estop_enabled = false;
 
   quadsag::model::RobotDescription robot;
   if (!quadsag::model::LoadRobotDescription(robot_path, &robot, &error)) {

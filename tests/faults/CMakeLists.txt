@@ -40,17 +40,21 @@ if(BUILD_TESTING AND TARGET quadsag_run)
   set(GRASP_T 9)
   # Bus faults: malformed ROBOT_STATE at 100 Hz (in every test run: it once made the robot fall),
   # malformed CAMERA (it reset the detector's clock) and a ROBOT_STATE stamped 1000 s ahead.
+  # The E-stop (in every test run): engaged in the approach, reset 2 s later; the robot sits
+  # down in the damping, stands up and the mission starts over and grasps.
   foreach(case
       "kill_trunk_in_approach|kill:trunk_controller@@APPROACH_T@"
       "garbage_robot_state|garbage:ROBOT_STATE@100"
       "kill_supervisor_in_grasp|kill:supervisor@@GRASP_T@"
       "garbage_camera|garbage:CAMERA@100"
-      "clock_robot_state|clock:ROBOT_STATE@@APPROACH_T@")
+      "clock_robot_state|clock:ROBOT_STATE@@APPROACH_T@"
+      "estop_in_approach|estop:@APPROACH_T@+2")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
     list(GET parts 1 spec)
     string(CONFIGURE "${spec}" spec @ONLY)
-    if(name STREQUAL "kill_trunk_in_approach" OR name STREQUAL "garbage_robot_state")
+    if(name STREQUAL "kill_trunk_in_approach" OR name STREQUAL "garbage_robot_state" OR
+       name STREQUAL "estop_in_approach")
       set(configurations "")
     else()
       set(configurations CONFIGURATIONS faults)

@@ -96,6 +96,10 @@ std::unique_ptr<GraphHarness> GraphHarness::Create(const scenario::Scenario& sce
                                           sag_options.lift_height, &reach, error))
       return nullptr;
     n->supervisor->SetGraspFilter(std::move(reach));
+    n->supervisor->SetRestartFactory([sag_options, tree = SourcePath(o.tree)] {
+      std::string why;
+      return behavior::sag::SagSupervisor::CreateFromFile(sag_options, tree, &why);
+    });
   }
   h->nodes_ = std::move(n);
   if (!h->sim_->LoadScenario(scenario, error)) return nullptr;

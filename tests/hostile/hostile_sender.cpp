@@ -39,7 +39,8 @@ std::map<std::string, std::vector<uint8_t>> Samples() {
           {"bt_status_t", Encode(s::BtStatus())},
           {"heartbeat_t", Encode(s::Heartbeat())},
           {"sim_truth_t", Encode(s::SimTruth())},
-          {"sim_control_t", Encode(s::SimControl())}};
+          {"sim_control_t", Encode(s::SimControl())},
+          {"estop_t", Encode(s::Estop())}};
 }
 
 }  // namespace

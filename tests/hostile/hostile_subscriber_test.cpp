@@ -84,6 +84,10 @@ template <>
 sim_control_t Sample() {
   return samples::SimControl();
 }
+template <>
+estop_t Sample() {
+  return samples::Estop();
+}
 
 long PeakRssKb() {
   rusage usage{};
@@ -96,7 +100,7 @@ class HostileDatagram : public ::testing::Test {};
 using Types = ::testing::Types<robot_state_t, leg_command_t, arm_command_t, base_command_t,
                                camera_frame_t, detections_t, detector_target_t, grasp_request_t,
                                grasp_candidates_t, sag_command_t, arm_status_t, bt_status_t,
-                               heartbeat_t, sim_truth_t, sim_control_t>;
+                               heartbeat_t, sim_truth_t, sim_control_t, estop_t>;
 TYPED_TEST_SUITE(HostileDatagram, Types);
 
 TYPED_TEST(HostileDatagram, EveryMalformedDatagramIsACountedDropAndNothingEscapes) {

@@ -23,7 +23,8 @@ quadsag_add_test(run_support_test SOURCES test/run_monitor_test.cpp test/run_sup
 
 # Fault injection (`run --inject`): its own source and test, beside the rest of the support.
 target_sources(quadsag_run_support PRIVATE src/inject.cpp)
-quadsag_add_test(run_inject_test SOURCES test/inject_test.cpp DEPS quadsag_run_support LABELS unit)
+quadsag_add_test(run_inject_test SOURCES test/inject_test.cpp DEPS quadsag_run_support quadsag::bus
+  LABELS unit)
 
 quadsag_add_test(batch_report_test SOURCES test/batch_report_test.cpp
   DEPS quadsag_batch quadsag_viz_lib LABELS unit)

@@ -244,6 +244,23 @@ const ArmControllerOutput& ArmController::HoldStale() {
   return out_;
 }
 
+const ArmControllerOutput& ArmController::Estop(const robot_state_t& state) {
+  MakeHoldCommand(state.utime);
+  arm_command_t& c = out_.arm;
+  for (int i = 0; i < 7; ++i) {
+    c.tau_ff[i] = 0;
+    c.q_des[i] = std::isfinite(state.arm_q[i]) ? state.arm_q[i] : q_last_good_[i];
+    c.kp[i] = 0;
+  }
+  out_.base.gait = base_command_t::GAIT_DAMP;
+  out_.status.mode = arm_status_t::MODE_ESTOP;
+  // After the release every commanded unit starts afresh and the holds take the arm where the
+  // damping left it, as in a controller just started.
+  prev_arm_units_ = prev_base_units_ = -1;
+  has_mode_ = false;
+  return out_;
+}
+
 bool ArmController::OutputFinite() const {
   const arm_command_t& c = out_.arm;
   const base_command_t& b = out_.base;

@@ -343,4 +343,12 @@ bool Validate(const sim_control_t& m, std::string* why) {
   return c.ok();
 }
 
+bool Validate(const estop_t& m, std::string* why) {
+  Check c("estop_t", why);
+  c.Enum("command", m.command, estop_t::ENGAGE, estop_t::RELEASED);
+  c.True(!m.source.empty() && m.source.size() <= 64, "source", "must be 1..64 bytes");
+  c.True(m.reason.size() <= 256, "reason", "is longer than 256 bytes");
+  return c.ok();
+}
+
 }  // namespace quadsag::bus

@@ -14,6 +14,7 @@
 #include "quadsag/detection_t.hpp"
 #include "quadsag/detections_t.hpp"
 #include "quadsag/detector_target_t.hpp"
+#include "quadsag/estop_t.hpp"
 #include "quadsag/grasp_candidates_t.hpp"
 #include "quadsag/grasp_request_t.hpp"
 #include "quadsag/grasp_t.hpp"
@@ -59,6 +60,7 @@ TEST(FingerprintTest, EveryProjectTypeMatchesLcmGen) {
   ExpectFingerprint<quadsag::detection_t>(registry, "detection_t", checked);
   ExpectFingerprint<quadsag::detections_t>(registry, "detections_t", checked);
   ExpectFingerprint<quadsag::detector_target_t>(registry, "detector_target_t", checked);
+  ExpectFingerprint<quadsag::estop_t>(registry, "estop_t", checked);
   ExpectFingerprint<quadsag::grasp_candidates_t>(registry, "grasp_candidates_t", checked);
   ExpectFingerprint<quadsag::grasp_request_t>(registry, "grasp_request_t", checked);
   ExpectFingerprint<quadsag::grasp_t>(registry, "grasp_t", checked);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/estop.hpp"
 #include "quadsag/model/description.hpp"
 
 namespace quadsag::arm_controller {
@@ -108,6 +109,55 @@ TEST_F(NodeTest, NaNStateNeverProducesNaN) {
   ASSERT_TRUE(commands_->has_message());
   for (int i = 0; i < 7; ++i) EXPECT_TRUE(std::isfinite(commands_->latest().tau_ff[i]));
   EXPECT_EQ(commands_->counters().rejected, 0u);
+}
+
+// E-stop: every state is still answered (lockstep), with damping only at the measured joints,
+// the gripper held and GAIT_DAMP for the base, however the SAG command reads; after the
+// driver's RELEASED the commanded units start afresh (the home posture's stiffness is back).
+TEST_F(NodeTest, AnEstopAnswersWithDampingOnlyUntilReleased) {
+  bus::Estop op(*bus_, bus::EstopRole::kNode, "operator");
+  bus::Estop driver(*bus_, bus::EstopRole::kDriver, "sim");
+  sag_command_t sag{};
+  sag.utime = 1000;
+  sag.sequence = 3;
+  sag.arm_units = sag_command_t::ARM_HOME_POSTURE;
+  PublishRaw(*bus_, ch::kSagCommand, sag);
+  Pump();
+  ASSERT_TRUE(op.Send(estop_t::ENGAGE));
+  Pump();
+  for (int k = 2; k <= 40; ++k) {
+    robot_state_t s = State(k * 1000);
+    s.arm_q[1] += 0.1;  // the arm sags in the driver's damping: commands follow it
+    PublishRaw(*bus_, ch::kRobotState, s);
+    Pump();
+    ASSERT_EQ(commands_->latest().utime, k * 1000);
+    for (int i = 0; i < 7; ++i) {
+      ASSERT_EQ(commands_->latest().kp[i], 0.0);
+      ASSERT_EQ(commands_->latest().tau_ff[i], 0.0);
+      ASSERT_DOUBLE_EQ(commands_->latest().q_des[i], s.arm_q[i]);
+    }
+    ASSERT_EQ(commands_->latest().gripper_mode, arm_command_t::GRIPPER_HOLD);
+  }
+  EXPECT_EQ(base_->latest().gait, base_command_t::GAIT_DAMP);
+  EXPECT_EQ(status_->latest().mode, arm_status_t::MODE_ESTOP);
+  node_->Poll(bus::WallClockRate::NowMonotonicUs());
+  Pump();
+  EXPECT_EQ(heartbeats_->latest().state, heartbeat_t::FAULT);
+  ASSERT_TRUE(driver.Send(estop_t::RELEASED));
+  sag.utime = 41000;
+  PublishRaw(*bus_, ch::kSagCommand, sag);
+  Pump();
+  for (int k = 42; k <= 60; ++k) {
+    PublishRaw(*bus_, ch::kRobotState, State(k * 1000));
+    Pump();
+  }
+  double kp = 0;
+  for (int i = 0; i < 7; ++i) kp += commands_->latest().kp[i];
+  EXPECT_GT(kp, 0.0);
+  EXPECT_EQ(status_->latest().mode, arm_status_t::MODE_OK);
+  node_->Poll(bus::WallClockRate::NowMonotonicUs());
+  Pump();
+  EXPECT_EQ(heartbeats_->latest().state, heartbeat_t::RUNNING);
 }
 
 }  // namespace

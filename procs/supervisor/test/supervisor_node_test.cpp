@@ -6,6 +6,7 @@
 
 #include "grasp_reach_filter.hpp"
 #include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/estop.hpp"
 
 namespace quadsag::supervisor {
 namespace {
@@ -40,6 +41,63 @@ TEST(SupervisorNodeTest, TicksAtFiftyHertzOfRobotTimeAndPublishes) {
   EXPECT_EQ(status.latest().tree_id, "SAG");
   ASSERT_GE(target.counters().messages, 1u);
   EXPECT_EQ(target.latest().class_name, "ball");
+}
+
+// E-stop: the tree is not ticked, every tick still answers with a SAG_COMMAND running no unit
+// and BT_STATUS says "estop"; on the driver's RELEASED the mission starts over with a fresh
+// tree from the restart factory.
+TEST(SupervisorNodeTest, AnEstopStopsTheMissionAndAReleaseStartsItOver) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  ASSERT_NE(bus, nullptr) << error;
+  behavior::sag::SagOptions options;
+  options.target_class = "ball";
+  const std::string tree = QUADSAG_SOURCE_DIR "/configs/trees/sag.xml";
+  auto sag = behavior::sag::SagSupervisor::CreateFromFile(options, tree, &error);
+  ASSERT_NE(sag, nullptr) << error;
+  SupervisorNode node(*bus, std::move(sag));
+  int made = 0;
+  node.SetRestartFactory([&] {
+    ++made;
+    std::string why;
+    return behavior::sag::SagSupervisor::CreateFromFile(options, tree, &why);
+  });
+  bus::Estop op(*bus, bus::EstopRole::kNode, "operator");
+  bus::Estop driver(*bus, bus::EstopRole::kDriver, "sim");
+  bus::Subscriber<sag_command_t> commands(*bus, bus::channels::kSagCommand);
+  bus::Subscriber<bt_status_t> status(*bus, bus::channels::kBtStatus);
+  bus::Publisher<robot_state_t> state_pub(*bus, bus::channels::kRobotState);
+  robot_state_t state{};
+  state.quat_WB[0] = 1.0;
+  int64_t t = 1'000'000;
+  const auto run = [&](int ms) {
+    for (int i = 0; i < ms; ++i, t += 1000) {
+      state.utime = t;
+      ASSERT_TRUE(state_pub.Publish(state));
+      bus->HandleAvailable();
+      bus->HandleAvailable();
+    }
+  };
+  run(100);
+  const int64_t ticks_before = node.sag().tree().tick_count();
+  ASSERT_TRUE(op.Send(estop_t::ENGAGE));
+  bus->HandleAvailable();
+  run(100);
+  EXPECT_TRUE(node.estop_engaged());
+  EXPECT_EQ(node.sag().tree().tick_count(), ticks_before);  // not ticked
+  EXPECT_EQ(node.ticks(), 10);                              // but answered at 50 Hz
+  EXPECT_EQ(commands.latest().utime, 1'180'000);  // the latest 50 Hz tick
+  EXPECT_EQ(commands.latest().arm_units, 0);
+  EXPECT_EQ(commands.latest().base_units, 0);
+  EXPECT_EQ(status.latest().phase, "estop");
+  ASSERT_TRUE(driver.Send(estop_t::RELEASED));
+  bus->HandleAvailable();
+  run(100);
+  EXPECT_FALSE(node.estop_engaged());
+  EXPECT_EQ(made, 1);
+  EXPECT_EQ(node.restarts(), 1);
+  EXPECT_EQ(status.latest().phase, "search");
+  EXPECT_EQ(commands.latest().base_units, int32_t{sag_command_t::BASE_MAINTAIN_POSE});
 }
 
 grasp_t TopGraspAt(double x, double y, double z) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/estop.hpp"
 
 namespace quadsag::trunk_controller {
 namespace {
@@ -123,6 +124,40 @@ TEST_F(TrunkControllerNodeTest, InvalidStatesAreRejectedByTheSubscriber) {
     }
   }
   EXPECT_TRUE(found);
+}
+
+// E-stop: damping-only commands (no stiffness) still answer every fourth millisecond, whatever
+// BASE_COMMAND says; the operator's RESET alone changes nothing (it is the driver's to answer);
+// on the driver's RELEASED the controller starts over and stands again.
+TEST_F(TrunkControllerNodeTest, AnEstopDampsUntilTheDriverReleasesIt) {
+  bus::Estop op(*bus_, bus::EstopRole::kNode, "operator");
+  bus::Estop driver(*bus_, bus::EstopRole::kDriver, "sim");
+  SendStates(0, 40000, base_command_t::GAIT_STAND);
+  ASSERT_TRUE(op.Send(estop_t::ENGAGE, "test"));
+  bus_->HandleAvailable();
+  received_.clear();
+  SendStates(40000, 80000, base_command_t::GAIT_TROT);
+  ASSERT_TRUE(op.Send(estop_t::RESET));  // a request: the node waits for the driver's answer
+  bus_->HandleAvailable();
+  SendStates(80000, 120000, base_command_t::GAIT_TROT);
+  ASSERT_EQ(received_.size(), 20u);
+  for (const leg_command_t& c : received_) {
+    for (int i = 0; i < 12; ++i) ASSERT_EQ(c.kp[i], 0.0) << "at " << c.utime;
+  }
+  EXPECT_EQ(node_->controller().status().mode, locomotion::ControllerMode::kDampCommanded);
+  node_->UpdateHeartbeat(/*force=*/true);
+  bus_->HandleAvailable();
+  EXPECT_EQ(heartbeats_->latest().state, heartbeat_t::FAULT);
+  EXPECT_EQ(heartbeats_->latest().detail, "E-stop engaged by 'operator' (test): damping");
+  ASSERT_TRUE(driver.Send(estop_t::RELEASED));
+  bus_->HandleAvailable();
+  received_.clear();
+  SendStates(120000, 160000, base_command_t::GAIT_STAND);
+  ASSERT_EQ(received_.size(), 10u);
+  double kp = 0;
+  for (int i = 0; i < 12; ++i) kp += received_.back().kp[i];
+  EXPECT_GT(kp, 0.0);
+  EXPECT_EQ(node_->controller().status().mode, locomotion::ControllerMode::kStand);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/estop.hpp"
 #include "quadsag/bus/heartbeat.hpp"
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
@@ -132,6 +133,8 @@ struct SimNode::Impl {
   std::unique_ptr<bus::Subscriber<grasp_candidates_t>> grasp_sub;
   std::unique_ptr<bus::Subscriber<heartbeat_t>> heartbeat_sub;
   bus::HeartbeatPublisher heartbeat;
+  bus::Estop estop;  // this driver is the E-stop's authority (sim/DRIVER_CONTRACT.md, "E-stop")
+  int64_t last_estop_repeat_us = 0;
   bus::LoopStats loop_stats{1000.0};
 
   robot_state_t state{};
@@ -156,7 +159,8 @@ struct SimNode::Impl {
         state_pub(b, bus::channels::kRobotState),
         camera_pub(b, bus::channels::kCamera, 640 * 480 * 5 + 4096),
         truth_pub(b, bus::channels::kSimTruth, 16384),
-        heartbeat(b, "sim", o.heartbeat_rate_hz) {}
+        heartbeat(b, "sim", o.heartbeat_rate_hz),
+        estop(b, bus::EstopRole::kDriver, "sim") {}
 
   bool lockstep() const { return options.mode == "lockstep"; }
 
@@ -384,9 +388,34 @@ struct SimNode::Impl {
     started = true;
   }
 
+  // Before every step: an ENGAGE received by now damps the robot from this step on (within
+  // 1 ms of robot time); each RESET is answered with RELEASED (three times: datagrams get lost),
+  // released before or not, so the operator's tool always hears an answer; while latched, the
+  // ENGAGE is repeated at 10 Hz of wall time for processes that start meanwhile.
+  void ServiceEstop() {
+    if (!options.estop_enabled) return;  // a faulty driver on purpose (driver-check's test)
+    if (estop.engaged() != world->estop()) {
+      world->SetEstop(estop.engaged());
+      std::fprintf(stderr, "sim: %s at %.3f s\n",
+                   estop.engaged() ? estop.latch().Describe().c_str() : "E-stop released",
+                   1e-6 * static_cast<double>(world->time_us()));
+    }
+    estop.TakeEngaged();
+    estop.TakeReleased();
+    if (estop.TakeResetRequest())
+      for (int i = 0; i < 3; ++i) estop.Send(estop_t::RELEASED);
+    if (!estop.engaged()) return;
+    const int64_t now = bus::WallClockRate::NowMonotonicUs();
+    if (now - last_estop_repeat_us >= 100'000) {
+      last_estop_repeat_us = now;
+      estop.Send(estop_t::ENGAGE, estop.latch().reason());
+    }
+  }
+
   void UpdateHeartbeat() {
     const bool degraded = world->leg_damping() || world->arm_damping();
     std::string detail;
+    if (world->estop()) detail += estop.latch().Describe() + ": damping, latched until reset ";
     if (world->leg_damping()) detail += "legs damping (no fresh LEG_COMMAND) ";
     if (world->arm_damping()) detail += "arm damping (no fresh ARM_COMMAND) ";
     if (paused) detail += "paused";
@@ -397,6 +426,7 @@ struct SimNode::Impl {
 
   void StepOnce() {
     const bus::ComputeTimer timer;
+    ServiceEstop();
     if (!paused) {
       world->Step();
       ++counters.steps;
@@ -516,6 +546,8 @@ std::unique_ptr<SimNode> SimNode::Create(bus::Bus& bus, const model::RobotDescri
   s.heartbeat.TrackCounter("leg_watchdog_trips", &s.world->leg_watchdog_trips_ref());
   s.heartbeat.TrackCounter("arm_watchdog_trips", &s.world->arm_watchdog_trips_ref());
   s.heartbeat.TrackCounter("watchdog_damping", &s.watchdog_state);
+  s.estop.Track(&s.heartbeat);
+  s.heartbeat.TrackCounter("estop_ignored_commands", &s.world->estop_ignored_commands_ref());
   s.heartbeat.TrackLoop(&s.loop_stats);
   s.BuildRenderScene();
   return std::unique_ptr<SimNode>(new SimNode(std::move(impl)));
@@ -559,6 +591,7 @@ void SimNode::Run(double sim_seconds) {
   bus::WallClockRate rate(1000.0);
   while (!s.stop && s.world->time_us() < end_us) {
     s.bus.HandleAvailable();
+    s.ServiceEstop();  // also while paused
     const int64_t target = bus::WallClockRate::NowMonotonicUs() - start_wall - wall_offset;
     int steps = 0;
     while (!s.paused && s.world->time_us() < target && steps < 20) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/estop.hpp"
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/subscriber.hpp"
 
@@ -307,6 +308,76 @@ TEST(SimNode, BadConfigurationsAreRejected) {
   o.participants = {{"detector", "DETECTIONS", "period", 1}};
   EXPECT_EQ(SimNode::Create(*bus, Robot(), o, &error), nullptr);
   EXPECT_EQ(error, "sim options: participants: detector answers DETECTIONS per frame (on: frame)");
+}
+
+// The driver's E-stop (contract, "E-stop"): with commands flowing, ENGAGE damps both subsystems
+// from the next step on and stays latched while commands keep coming (they are ignored and
+// counted); the driver repeats ENGAGE; RESET is answered with RELEASED and commands are obeyed
+// again. With estop_enabled false (a faulty driver on purpose) nothing happens.
+TEST(SimNode, EstopDampsWithinAStepLatchesAndReleasesOnReset) {
+  for (const bool enabled : {true, false}) {
+    SCOPED_TRACE(enabled ? "E-stop enabled" : "E-stop disabled");
+    std::string error;
+    auto bus = bus::Bus::Open("memq://", &error);
+    SimNodeOptions o = Options();
+    o.participants.clear();
+    o.camera.enabled = false;
+    o.estop_enabled = enabled;
+    auto node = SimNode::Create(*bus, Robot(), o, &error);
+    ASSERT_NE(node, nullptr) << error;
+    ASSERT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/empty.yaml",
+                                       std::nullopt, &error))
+        << error;
+    HoldController controller(*bus, node->world().model());
+    bus::Estop op(*bus, bus::EstopRole::kNode, "operator");
+    int repeats = 0, released = 0;
+    bus::Subscriber<estop_t> seen(*bus, bus::channels::kEstop, 64, [&](const estop_t& m) {
+      if (m.source != "sim") return;
+      repeats += m.command == estop_t::ENGAGE;
+      released += m.command == estop_t::RELEASED;
+    });
+    struct Mode {
+      int64_t t;
+      int8_t legs, arm;
+    };
+    std::vector<Mode> modes;
+    bus::Subscriber<robot_state_t> state(*bus, bus::channels::kRobotState, 200,
+                                         [&](const robot_state_t& s) {
+                                           modes.push_back({s.utime, s.leg_mode, s.arm_mode});
+                                           if (s.utime == 200'000) op.Send(estop_t::ENGAGE);
+                                           if (s.utime == 400'000) op.Send(estop_t::RESET);
+                                         });
+    node->Run(0.5);
+    bus->HandleAvailable();
+    const auto damping = [](const Mode& m) {
+      return m.legs == robot_state_t::MODE_DAMPING && m.arm == robot_state_t::MODE_DAMPING;
+    };
+    int64_t first_damping = -1, commanded_while_latched = 0, commanded_again = -1;
+    for (const Mode& m : modes) {
+      if (m.t <= 200'000) continue;
+      if (m.t <= 400'000) {
+        if (damping(m) && first_damping < 0) first_damping = m.t;
+        if (first_damping >= 0 && !damping(m)) ++commanded_while_latched;
+      } else if (!damping(m) && commanded_again < 0) {
+        commanded_again = m.t;
+      }
+    }
+    if (!enabled) {
+      EXPECT_EQ(first_damping, -1);
+      EXPECT_EQ(repeats + released, 0);
+      continue;
+    }
+    EXPECT_GT(first_damping, 200'000);
+    EXPECT_LE(first_damping, 202'000);  // the contract's bound is 10 ms
+    EXPECT_EQ(commanded_while_latched, 0);
+    EXPECT_GE(repeats, 1);
+    EXPECT_EQ(released, 3);
+    EXPECT_GT(commanded_again, 400'000);
+    EXPECT_LE(commanded_again, 410'000);
+    EXPECT_FALSE(node->world().estop());
+    EXPECT_GT(node->world().estop_ignored_commands_ref(), 150);  // the arm's, at 1 kHz
+    EXPECT_EQ(node->world().leg_watchdog_trips(), 0);  // an E-stop is no watchdog trip
+  }
 }
 
 }  // namespace

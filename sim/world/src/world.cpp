@@ -773,13 +773,30 @@ bool World::Load(const SceneSpec& scene, std::string* error) {
 }
 
 void World::SetLegCommand(const leg_command_t& cmd) {
+  if (estop_) {
+    ++estop_ignored_commands_;
+    return;
+  }
   impl_->leg_cmd = cmd;
   impl_->leg_cmd_time = time_us_;
 }
 
 void World::SetArmCommand(const arm_command_t& cmd) {
+  if (estop_) {
+    ++estop_ignored_commands_;
+    return;
+  }
   impl_->arm_cmd = cmd;
   impl_->arm_cmd_time = time_us_;
+}
+
+void World::SetEstop(bool engaged) {
+  if (engaged == estop_) return;
+  estop_ = engaged;
+  // Either way no command from before counts: engaged, damping; released, damping until the
+  // controllers command again (as before their first command).
+  impl_->leg_cmd_time = impl_->arm_cmd_time = -1;
+  if (engaged) leg_damping_ = arm_damping_ = true;
 }
 
 namespace {

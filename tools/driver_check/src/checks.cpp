@@ -287,4 +287,75 @@ CheckResult WatchdogObserver::Result() const {
   return r;
 }
 
+void EstopObserver::OnMode(int64_t utime, int8_t leg_mode, int8_t arm_mode) {
+  if (engage_utime_ < 0 || utime <= engage_utime_) return;
+  const bool damping =
+      leg_mode == robot_state_t::MODE_DAMPING && arm_mode == robot_state_t::MODE_DAMPING;
+  if (reset_utime_ < 0 || utime <= reset_utime_) {
+    if (damping && damping_utime_ < 0) damping_utime_ = utime;
+    if (damping_utime_ >= 0) {
+      if (damping) latched_until_utime_ = utime;
+      if (leg_mode == robot_state_t::MODE_COMMANDED || arm_mode == robot_state_t::MODE_COMMANDED)
+        ++commanded_while_latched_;
+    }
+    return;
+  }
+  if (commanded_again_utime_ < 0 && leg_mode == robot_state_t::MODE_COMMANDED &&
+      arm_mode == robot_state_t::MODE_COMMANDED)
+    commanded_again_utime_ = utime;
+}
+
+void EstopObserver::OnEstop(const estop_t& m) {
+  if (m.source != options_.driver_name) return;
+  if (m.command == estop_t::ENGAGE && engage_utime_ >= 0) ++repeats_;
+  if (m.command == estop_t::RELEASED && reset_utime_ >= 0) released_ = true;
+}
+
+std::vector<CheckResult> EstopObserver::Results() const {
+  std::vector<CheckResult> out;
+  const double limit = options_.estop_latency_s;
+  CheckResult engage{"E-stop engage", false, ""};
+  if (engage_utime_ < 0) {
+    engage.detail = "the check sent no ENGAGE (no ROBOT_STATE?)";
+  } else if (damping_utime_ < 0) {
+    engage.detail = "no state with leg_mode and arm_mode MODE_DAMPING after ENGAGE: the driver "
+                    "does not obey ESTOP";
+  } else {
+    const double delay = 1e-6 * static_cast<double>(damping_utime_ - engage_utime_);
+    engage.passed = delay <= limit + 1e-9 && commanded_while_latched_ == 0;
+    engage.detail = "MODE_DAMPING " + Format("%.3f", delay) + " s after ENGAGE (contract: within " +
+                    Format("%.3f", limit) + " s)";
+    if (commanded_while_latched_ > 0)
+      engage.detail += "; but " + std::to_string(commanded_while_latched_) +
+                       " states in MODE_COMMANDED before the RESET: not latched";
+    else if (latched_until_utime_ > damping_utime_)
+      engage.detail += ", latched " +
+                       Format("%.3f", 1e-6 * static_cast<double>(latched_until_utime_ -
+                                                                 damping_utime_)) +
+                       " s while commands kept coming";
+  }
+  out.push_back(engage);
+  out.push_back({"E-stop repeated", repeats_ > 0,
+                 repeats_ > 0 ? std::to_string(repeats_) + " ENGAGE from '" +
+                                    options_.driver_name + "' while latched"
+                              : "no ENGAGE repeat from '" + options_.driver_name +
+                                    "' while latched (contract: 10 Hz)"});
+  CheckResult reset{"E-stop reset", false, ""};
+  if (reset_utime_ < 0) {
+    reset.detail = "the check sent no RESET (the E-stop never engaged)";
+  } else if (!released_) {
+    reset.detail = "no RELEASED from '" + options_.driver_name + "' after RESET";
+  } else if (commanded_again_utime_ < 0) {
+    reset.detail = "RELEASED, but commands were not obeyed again (no MODE_COMMANDED)";
+  } else {
+    reset.passed = true;
+    reset.detail = "RELEASED; MODE_COMMANDED " +
+                   Format("%.3f", 1e-6 * static_cast<double>(commanded_again_utime_ -
+                                                             reset_utime_)) +
+                   " s after RESET";
+  }
+  out.push_back(reset);
+  return out;
+}
+
 }  // namespace quadsag::driver_check

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quadsag/camera_frame_t.hpp"
+#include "quadsag/estop_t.hpp"
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/model/description.hpp"
 #include "quadsag/robot_state_t.hpp"
@@ -21,6 +22,7 @@ struct CheckOptions {
   double watchdog_margin_s = 0.01;     // allowed lateness of the switch to damping
   double intrinsics_tolerance = 0.05;  // pixels, against the robot description's modes
   std::string driver_name = "sim";     // its HEARTBEAT process name
+  double estop_latency_s = 0.010;      // ENGAGE -> both subsystems in damping, robot time
   bool IsValid(std::string* error) const;
 };
 
@@ -85,6 +87,33 @@ class WatchdogObserver {
   int64_t damping_utime_ = -1;
   int64_t last_state_utime_ = -1;
   bool stopped_ = false;
+};
+
+// The E-stop (contract, "E-stop"): with commands flowing, an ENGAGE must put both subsystems in
+// MODE_DAMPING within estop_latency_s of robot time and keep them there however many commands
+// arrive; the driver repeats ENGAGE while latched; a RESET is answered with RELEASED, after
+// which commands are obeyed again (MODE_COMMANDED).
+class EstopObserver {
+ public:
+  explicit EstopObserver(const CheckOptions& options) : options_(options) {}
+  // Robot time of the latest state when the check sent ENGAGE / RESET.
+  void OnEngageSent(int64_t utime) { engage_utime_ = utime; }
+  void OnResetSent(int64_t utime) { reset_utime_ = utime; }
+  void OnMode(int64_t utime, int8_t leg_mode, int8_t arm_mode);
+  void OnEstop(const estop_t& m);  // every ESTOP message seen
+  bool engaged_seen() const { return damping_utime_ >= 0; }
+  bool released_seen() const { return released_ && commanded_again_utime_ >= 0; }
+  std::vector<CheckResult> Results() const;
+
+ private:
+  CheckOptions options_;
+  int64_t engage_utime_ = -1, reset_utime_ = -1;
+  int64_t damping_utime_ = -1;          // first state with both subsystems damping after ENGAGE
+  int64_t commanded_while_latched_ = 0;  // states in MODE_COMMANDED between damping and RESET
+  int64_t latched_until_utime_ = -1;     // the latest damping state before the RESET
+  int64_t commanded_again_utime_ = -1;   // first MODE_COMMANDED state after RESET
+  int64_t repeats_ = 0;                  // ENGAGE from the driver
+  bool released_ = false;                // RELEASED from the driver
 };
 
 }  // namespace quadsag::driver_check

@@ -13,6 +13,7 @@
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/bus/bus.hpp"
 #include "quadsag/bus/channels.hpp"
+#include "quadsag/bus/estop.hpp"
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/subscriber.hpp"
@@ -36,7 +37,10 @@ Attaches to a running driver and checks the driver contract (sim/DRIVER_CONTRACT
   the robot description, and, unless --passive, the watchdog: it answers every state with a
   damping-only command (kp = 0, tau_ff = 0, small kd) for 0.5 s, stops, and expects
   MODE_DAMPING 50 ms (+- 10 ms) of robot time after the last command, per subsystem, and a
-  DEGRADED heartbeat. Stop every controller first: the check must be the only commander.
+  DEGRADED heartbeat; then the E-stop: with damping-only commands flowing it sends ESTOP
+  ENGAGE and expects MODE_DAMPING in both subsystems within 10 ms of robot time, latched while
+  commands keep coming, the driver's ENGAGE repeat, and after RESET its RELEASED and
+  MODE_COMMANDED again. Stop every controller first: the check must be the only commander.
   Observes for --duration s (default 3) first.
 Exit status: 0 every check passed, 1 a check failed, 2 bad usage or no bus.
 )";
@@ -67,6 +71,10 @@ class Checker {
         observer_(robot, args.check),
         legs_("legs", args.check),
         arm_("arm", args.check),
+        estop_(args.check),
+        estop_bus_(bus, bus::EstopRole::kNode, "driver-check"),
+        estop_seen_(
+            bus, ch::kEstop, 64, [this](const estop_t& m) { estop_.OnEstop(m); }, nullptr),
         leg_pub_(bus, ch::kLegCommand),
         arm_pub_(bus, ch::kArmCommand),
         foreign_legs_(bus, ch::kLegCommand, 2000),
@@ -91,6 +99,12 @@ class Checker {
     if (!Pump(5.0, [this] { return legs_.Done() && arm_.Done(); })) return false;
     // The heartbeat turns DEGRADED while in damping (heartbeats come at 1-10 Hz).
     if (!Pump(1.5, [this] { return degraded_seen_; })) return false;
+    std::printf("driver-check: E-stop: commanding, ENGAGE, RESET\n");
+    estop_phase_ = EstopPhase::kCommanding;
+    if (!Pump(5.0, [this] { return estop_phase_ == EstopPhase::kDone; })) return false;
+    if (estop_bus_.engaged() || (estop_.engaged_seen() && !estop_.released_seen()))
+      std::printf("driver-check: the driver may still be E-stopped: tools/sag estop --reset\n");
+    estop_phase_ = EstopPhase::kDone;
     return true;
   }
 
@@ -115,6 +129,7 @@ class Checker {
                          ? "'" + args_.check.driver_name + "' DEGRADED: " + degraded_detail_
                          : "no DEGRADED heartbeat from '" + args_.check.driver_name +
                                "' after the commands stopped"});
+      for (CheckResult& r : estop_.Results()) out.push_back(std::move(r));
     }
     return out;
   }
@@ -139,9 +154,68 @@ class Checker {
     }
   }
 
+  // Damping only: no stiffness, no feed-forward; the least a command can ask of a robot.
+  void SendDampingCommands(const robot_state_t& s, bool count) {
+    if (s.utime % 4000 == 0 || !leg_sent_) {
+      leg_command_t c{};
+      c.utime = s.utime;
+      for (int i = 0; i < 12; ++i) {
+        c.q_des[i] = s.leg_q[i];
+        c.kd[i] = 5.0;
+      }
+      if (leg_pub_.Publish(c) && count) legs_.OnCommandSent(s.utime);
+      leg_sent_ = true;
+    }
+    arm_command_t a{};
+    a.utime = s.utime;
+    for (int i = 0; i < 7; ++i) {
+      a.q_des[i] = s.arm_q[i];
+      a.kd[i] = 1.0;
+    }
+    a.gripper_mode = arm_command_t::GRIPPER_HOLD;
+    if (arm_pub_.Publish(a) && count) arm_.OnCommandSent(s.utime);
+  }
+
+  // The E-stop phase, on robot time: 0.2 s commanded, ENGAGE, 0.3 s latched, RESET, RELEASED.
+  void StepEstop(const robot_state_t& s) {
+    if (phase_start_utime_ < 0) phase_start_utime_ = s.utime;
+    estop_.OnMode(s.utime, s.leg_mode, s.arm_mode);
+    const bool commanded = s.leg_mode == robot_state_t::MODE_COMMANDED &&
+                           s.arm_mode == robot_state_t::MODE_COMMANDED;
+    switch (estop_phase_) {
+      case EstopPhase::kCommanding:
+        if (commanded && s.utime - phase_start_utime_ >= 200'000) {
+          estop_bus_.Send(estop_t::ENGAGE, "driver-check");
+          estop_.OnEngageSent(s.utime);
+          phase_start_utime_ = s.utime;
+          estop_phase_ = EstopPhase::kEngaged;
+        }
+        break;
+      case EstopPhase::kEngaged:
+        if (s.utime - phase_start_utime_ >= 300'000) {
+          estop_bus_.Send(estop_t::RESET, "driver-check");
+          estop_.OnResetSent(s.utime);
+          phase_start_utime_ = s.utime;
+          estop_phase_ = EstopPhase::kReset;
+        }
+        break;
+      case EstopPhase::kReset:
+        if (estop_.released_seen() || s.utime - phase_start_utime_ >= 1'000'000)
+          estop_phase_ = EstopPhase::kDone;
+        break;
+      default:
+        return;
+    }
+    if (estop_phase_ != EstopPhase::kDone) SendDampingCommands(s, /*count=*/false);
+  }
+
   void OnState(const robot_state_t& s) {
     if (observing_) {
       observer_.OnState(s, Now());
+      return;
+    }
+    if (estop_phase_ != EstopPhase::kIdle) {
+      StepEstop(s);
       return;
     }
     if (!commanding_) return;
@@ -156,31 +230,19 @@ class Checker {
       arm_.OnStopped();
       return;
     }
-    // Damping only: no stiffness, no feed-forward; the least a command can ask of a robot.
-    if (s.utime % 4000 == 0 || !leg_sent_) {
-      leg_command_t c{};
-      c.utime = s.utime;
-      for (int i = 0; i < 12; ++i) {
-        c.q_des[i] = s.leg_q[i];
-        c.kd[i] = 5.0;
-      }
-      if (leg_pub_.Publish(c)) legs_.OnCommandSent(s.utime);
-      leg_sent_ = true;
-    }
-    arm_command_t a{};
-    a.utime = s.utime;
-    for (int i = 0; i < 7; ++i) {
-      a.q_des[i] = s.arm_q[i];
-      a.kd[i] = 1.0;
-    }
-    a.gripper_mode = arm_command_t::GRIPPER_HOLD;
-    if (arm_pub_.Publish(a)) arm_.OnCommandSent(s.utime);
+    SendDampingCommands(s, /*count=*/true);
   }
 
   bus::Bus& bus_;
   const Args& args_;
   ContractObserver observer_;
   WatchdogObserver legs_, arm_;
+  EstopObserver estop_;
+  bus::Estop estop_bus_;  // sends ENGAGE / RESET as "driver-check"
+  bus::Subscriber<estop_t> estop_seen_;
+  enum class EstopPhase { kIdle, kCommanding, kEngaged, kReset, kDone };
+  EstopPhase estop_phase_ = EstopPhase::kIdle;
+  int64_t phase_start_utime_ = -1;
   bus::Publisher<leg_command_t> leg_pub_;
   bus::Publisher<arm_command_t> arm_pub_;
   bus::Subscriber<leg_command_t> foreign_legs_;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The conformance check against the real simulator process: passes as configured, fails with
-# the right message when the simulator publishes every other state (--state-decimation 2) or
-# runs without its watchdog (--no-watchdog). Runs inside tools/isolated (CTest starts it so);
+# the right message when the simulator publishes every other state (--state-decimation 2), runs
+# without its watchdog (--no-watchdog) or ignores the E-stop (--no-estop). Runs inside
+# tools/isolated (CTest starts it so);
 # its own LCM port keeps it apart from other tests in the same namespace.
 #   run_driver_check_test.sh SIMULATOR DRIVER_CHECK WORK_DIR
 set -uo pipefail
@@ -34,4 +35,5 @@ run_case() {
 run_case conforming 0 "^driver-check: ([0-9]+) of \1 checks passed"
 run_case broken_rate 1 "^FAIL  ROBOT_STATE rate .*median period 2\.000 ms" --state-decimation 2
 run_case no_watchdog 1 "^FAIL  legs watchdog .*does not go to damping" --no-watchdog
+run_case no_estop 1 "^FAIL  E-stop engage .*does not obey ESTOP" --no-estop
 exit $((failures > 0))

@@ -92,6 +92,7 @@ const std::vector<ChannelType>& ChannelTypes() {
       {"HEARTBEAT", [](int64_t t, bool) { return Stamped(s::Heartbeat(), t); }},
       {"SIM_TRUTH", [](int64_t t, bool) { return Stamped(s::SimTruth(), t); }},
       {"SIM_CONTROL", [](int64_t t, bool) { return Stamped(s::SimControl(), t); }},
+      {"ESTOP", [](int64_t t, bool) { return Stamped(s::Estop(), t); }},
   };
   return types;
 }
@@ -137,8 +138,8 @@ bool ParseInjection(const std::string& spec, const std::vector<std::string>& pro
   const auto colon = spec.find(':');
   if (colon == std::string::npos)
     return fail(
-        "expected kill:PROC@T, stop:PROC@T+D, loss:P, garbage:CHANNEL@HZ, forge:CHANNEL@HZ or "
-        "clock:CHANNEL@T[,DT]");
+        "expected kill:PROC@T, stop:PROC@T+D, loss:P, garbage:CHANNEL@HZ, forge:CHANNEL@HZ, "
+        "clock:CHANNEL@T[,DT] or estop:T[+D]");
   const std::string kind = spec.substr(0, colon);
   const std::string rest = spec.substr(colon + 1);
   Injection inj;
@@ -147,6 +148,22 @@ bool ParseInjection(const std::string& spec, const std::vector<std::string>& pro
     inj.kind = Injection::Kind::kLoss;
     if (!ParseNumber(rest, &inj.percent) || inj.percent <= 0 || inj.percent > 100)
       return fail("the loss must be a percentage in (0, 100], got '" + rest + "'");
+    *out = inj;
+    return true;
+  }
+  if (kind == "estop") {
+    inj.kind = Injection::Kind::kEstop;
+    inj.channel = "ESTOP";
+    std::string when = rest;
+    if (const auto plus = when.find('+'); plus != std::string::npos) {
+      if (!ParseNumber(when.substr(plus + 1), &inj.duration) || inj.duration <= 0 ||
+          inj.duration > 1e6)
+        return fail("the E-stop's duration must be a positive number of s of sim time, got '" +
+                    when.substr(plus + 1) + "'");
+      when = when.substr(0, plus);
+    }
+    if (!ParseNumber(when, &inj.t) || inj.t < 0 || inj.t > 1e6)
+      return fail("expected estop:T[+D] (T, D in s of sim time), got '" + rest + "'");
     *out = inj;
     return true;
   }
@@ -184,7 +201,7 @@ bool ParseInjection(const std::string& spec, const std::vector<std::string>& pro
     return true;
   }
   if (kind != "kill" && kind != "stop")
-    return fail("unknown kind '" + kind + "' (kill, stop, loss, garbage, forge or clock)");
+    return fail("unknown kind '" + kind + "' (kill, stop, loss, garbage, forge, clock or estop)");
   inj.kind = kind == "kill" ? Injection::Kind::kKill : Injection::Kind::kStop;
   const auto at = rest.find('@');
   if (at == std::string::npos)
@@ -235,6 +252,10 @@ void Injector::PollBus(std::size_t k, double sim_t, double wall_now,
     if (!r.fired) r.detail = "no bus to send on";
     return;
   }
+  if (inj.kind == Injection::Kind::kEstop) {
+    PollEstop(k, sim_t, wall_now, lines);
+    return;
+  }
   if (inj.kind == Injection::Kind::kClock) {
     if (r.fired || sim_t < inj.t) return;
     r.fired = true;
@@ -268,6 +289,38 @@ void Injector::PollBus(std::size_t k, double sim_t, double wall_now,
                        std::to_string(st.datagrams.size()) + " kinds) at " + Fixed(inj.rate_hz, 0) +
                        " Hz"
                  : std::to_string(st.sent) + " forged messages at " + Fixed(inj.rate_hz, 0) + " Hz";
+}
+
+void Injector::PollEstop(std::size_t k, double sim_t, double wall_now,
+                         std::vector<std::string>* lines) {
+  const Injection& inj = injections_[k];
+  InjectionResult& r = results_[k];
+  Stream& st = streams_[k];
+  const auto send = [&](int8_t command) {
+    estop_t m{};
+    m.utime = ToUs(wall_now);
+    m.command = command;
+    m.source = "sag run --inject";
+    m.reason = inj.spec;
+    publish_("ESTOP", hostile::Encode(m));
+  };
+  if (!r.fired) {
+    if (sim_t < inj.t) return;
+    r.fired = true;
+    r.sim_time = sim_t;
+    for (int i = 0; i < 3; ++i) send(estop_t::ENGAGE);  // datagrams get lost
+    r.detail = "ENGAGE at " + Fixed(sim_t, 3) + " s";
+    lines->push_back(r.spec + ": ESTOP ENGAGE at " + Fixed(sim_t, 3) + " s of sim time");
+    return;
+  }
+  if (inj.duration <= 0 || st.resets >= 5 || sim_t < r.sim_time + inj.duration) return;
+  if (st.next_reset_wall >= 0 && wall_now < st.next_reset_wall) return;
+  send(estop_t::RESET);
+  st.next_reset_wall = wall_now + 0.2;
+  if (st.resets++ == 0) {
+    r.detail += ", RESET at " + Fixed(sim_t, 3) + " s";
+    lines->push_back(r.spec + ": ESTOP RESET at " + Fixed(sim_t, 3) + " s of sim time");
+  }
 }
 
 bool Injector::SetUpLoss(std::string* error) {
@@ -323,7 +376,7 @@ std::vector<std::string> Injector::Poll(double sim_t, const std::map<std::string
     const Injection& inj = injections_[k];
     InjectionResult& r = results_[k];
     if (inj.kind == Injection::Kind::kGarbage || inj.kind == Injection::Kind::kForge ||
-        inj.kind == Injection::Kind::kClock) {
+        inj.kind == Injection::Kind::kClock || inj.kind == Injection::Kind::kEstop) {
       PollBus(k, sim_t, wall_now, &lines);
       continue;
     }

@@ -11,6 +11,8 @@
 //                    current sim time): what only an authenticated bus can refuse
 //   clock:CH@T[,DT]  at sim time T one valid message on CH stamped DT s from the sim time
 //                    (default +1000: a future stamp; negative: a past one)
+//   estop:T[+D]      ESTOP ENGAGE at sim time T; with +D, RESET D s of sim time later (the
+//                    driver answers RELEASED and the mission starts over)
 // The injector fires on the sim time the runner sees on SIM_TRUTH and signals the pids the
 // launcher's events.log names; what it did is reported in the run's JSON line.
 #include <sys/types.h>
@@ -25,13 +27,13 @@
 namespace quadsag::run {
 
 struct Injection {
-  enum class Kind { kKill, kStop, kLoss, kGarbage, kForge, kClock };
+  enum class Kind { kKill, kStop, kLoss, kGarbage, kForge, kClock, kEstop };
   Kind kind = Kind::kKill;
   std::string spec;        // as given
   std::string process;     // kill, stop
   std::string channel;     // garbage, forge, clock
   double t = 0;            // s of sim time: kill, stop, clock
-  double duration = 0;     // s of wall time: stop
+  double duration = 0;     // s of wall time: stop; s of sim time: estop (0: no reset)
   double percent = 0;      // loss
   double rate_hz = 0;      // garbage, forge
   double offset_s = 1000;  // clock: the stamp's distance from the sim time
@@ -88,11 +90,14 @@ class Injector {
   struct Stream {
     long sent = 0;
     long skipped = 0;  // fell behind by more than a burst: not sent later
+    double next_reset_wall = -1;  // estop: RESET is sent every 0.2 s (wall) for 1 s
+    int resets = 0;
     double start_wall = -1;
     std::vector<std::vector<uint8_t>> datagrams;
   };
   std::vector<Stream> streams_;
   void PollBus(std::size_t k, double sim_t, double wall_now, std::vector<std::string>* lines);
+  void PollEstop(std::size_t k, double sim_t, double wall_now, std::vector<std::string>* lines);
   struct Stopped {
     std::size_t index;
     pid_t pid;

@@ -76,7 +76,8 @@ stops the graph with SIGINT and prints one JSON line:
                    of the datagrams in the run's namespace dropped), garbage:CHANNEL@HZ
                    (malformed datagrams), forge:CHANNEL@HZ (valid-looking messages stamped
                    with the sim time), clock:CHANNEL@T[,DT] (one message stamped DT s, default
-                   +1000, from the sim time); the JSON line gets "injected", "restarts",
+                   +1000, from the sim time), estop:T[+D] (ESTOP ENGAGE at T; RESET D s
+                   of sim time later); the JSON line gets "injected", "restarts",
                    "restart_count" and "stalls"
 Exit status: 0 grasped, 1 any other result, 2 bad usage or scenario file.
 
@@ -330,6 +331,10 @@ struct Listener {
   void OnSag(const lcm::ReceiveBuffer*, const std::string&, const sag_command_t* m) {
     monitor->OnSagCommand(*m);
   }
+  // The driver's word on the E-stop (its ENGAGE repeats and RELEASED), not anyone's request.
+  void OnEstop(const lcm::ReceiveBuffer*, const std::string&, const estop_t* m) {
+    if (m->source == "sim") monitor->OnEstop(*m);
+  }
   void OnHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const heartbeat_t* m) {
     heartbeat_wall[m->process] = WallNow();
     if (counters == nullptr || processes == nullptr) return;
@@ -549,6 +554,8 @@ int Run(const RunOptions& opt) {
       ->setQueueCapacity(200);
   lcm.subscribeFunction("HEARTBEAT", &OnChecked<heartbeat_t, &Listener::OnHeartbeat>, &listener)
       ->setQueueCapacity(200);
+  lcm.subscribeFunction("ESTOP", &OnChecked<estop_t, &Listener::OnEstop>, &listener)
+      ->setQueueCapacity(64);
 
   struct sigaction sa {};
   sa.sa_handler = OnSignal;

@@ -1,5 +1,6 @@
 #include "run_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -85,6 +86,12 @@ void RunMonitor::OnSimTruth(const sim_truth_t& msg) {
   // A reach that began before any SIM_TRUTH showed the target starts from this one.
   if (reach_armed_ && !reach_p_) reach_p_ = target_p_;
 
+  if (msg.robot_fallen && (estop_engaged_ || (estop_release_t_ &&
+                                                 t < *estop_release_t_ + config_.estop_stand_grace))) {
+    const double x = msg.quat_WB[1], y = msg.quat_WB[2];
+    const double tilt = std::acos(std::clamp(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0));
+    if (tilt <= config_.estop_sit_tilt) return;  // sitting out the E-stop, or standing up
+  }
   if (msg.robot_fallen) {
     Finish(Result::kFell, "the robot fell at " + Seconds(t) + " (phase " +
                               (out_.last_phase.empty() ? "none" : out_.last_phase) + ")");
@@ -121,6 +128,15 @@ void RunMonitor::OnSimTruth(const sim_truth_t& msg) {
                                  " of sim time ran out in phase " +
                                  (out_.last_phase.empty() ? "none" : out_.last_phase) +
                                  " (max lift " + Meters(out_.max_lift) + ")");
+  }
+}
+
+void RunMonitor::OnEstop(const estop_t& msg) {
+  if (msg.command == estop_t::ENGAGE) {
+    estop_engaged_ = true;
+  } else if (msg.command == estop_t::RELEASED && estop_engaged_) {
+    estop_engaged_ = false;
+    estop_release_t_ = out_.sim_time;
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/estop_t.hpp"
 #include "quadsag/sag_command_t.hpp"
 #include "quadsag/sim_truth_t.hpp"
 
@@ -43,6 +44,11 @@ struct MonitorConfig {
   // After the tree reports success, how long (s of sim time, beyond hold_time) SIM_TRUTH has to
   // confirm the grasp before the run is a grasp_failed.
   double confirm_grace = 3.0;
+  // The E-stop's damping lets the trunk down onto the ground: while engaged, and for this long
+  // (s of sim time) after the release while the robot stands up, a trunk on the ground is a
+  // sit-down, not a fall, unless it tipped over (tilt beyond estop_sit_tilt, rad).
+  double estop_stand_grace = 5.0;
+  double estop_sit_tilt = 0.6;
 };
 
 struct Outcome {
@@ -72,6 +78,8 @@ class RunMonitor {
   // when the target is now more than kDisplacedDistance from where it was; a close without a
   // reach since the last close, or with no target position at both ends, is not counted.
   void OnSagCommand(const sag_command_t& msg);
+  // ESTOP: the driver's ENGAGE (repeated while latched) and RELEASED.
+  void OnEstop(const estop_t& msg);
   // Ends the run as kError (a process died, no traffic, interrupted); the first call wins.
   void Fail(const std::string& reason);
 
@@ -105,6 +113,8 @@ class RunMonitor {
   bool was_reach_ = false, was_close_ = false;
   bool reach_armed_ = false;  // a reach began and no close has ended it yet
   std::optional<std::array<double, 3>> reach_p_;
+  bool estop_engaged_ = false;
+  std::optional<double> estop_release_t_;  // s of sim time of the latest release
 };
 
 }  // namespace quadsag::run

@@ -7,6 +7,8 @@
 
 #include <map>
 
+#include "quadsag/bus/validate.hpp"
+#include "quadsag/estop_t.hpp"
 #include "quadsag/robot_state_t.hpp"
 #include "run_support.hpp"
 
@@ -41,6 +43,35 @@ TEST(Inject, ParsesEveryKind) {
   EXPECT_DOUBLE_EQ(i.offset_s, 1000.0);
   ASSERT_TRUE(ParseInjection("clock:CAMERA@4,-30", kProcs, &i, &error)) << error;
   EXPECT_DOUBLE_EQ(i.offset_s, -30.0);
+  ASSERT_TRUE(ParseInjection("estop:3+2", kProcs, &i, &error)) << error;
+  EXPECT_EQ(i.kind, Injection::Kind::kEstop);
+  EXPECT_DOUBLE_EQ(i.t, 3.0);
+  EXPECT_DOUBLE_EQ(i.duration, 2.0);
+  ASSERT_TRUE(ParseInjection("estop:5", kProcs, &i, &error)) << error;
+  EXPECT_DOUBLE_EQ(i.duration, 0.0);  // never reset
+}
+
+// ENGAGE (three datagrams) at its sim time; RESET D s of sim time later, repeated every 0.2 s of
+// wall time five times in all (the driver answers each; the runner cannot hear it).
+TEST(Inject, EngagesTheEstopAtItsTimeAndResetsItLater) {
+  Injection i;
+  std::string error;
+  ASSERT_TRUE(ParseInjection("estop:1+0.5", kProcs, &i, &error)) << error;
+  std::vector<estop_t> sent;
+  Injector injector({i}, [&](const std::string& ch, const std::vector<uint8_t>& b) {
+    ASSERT_EQ(ch, "ESTOP");
+    estop_t m;
+    ASSERT_GT(m.decode(b.data(), 0, static_cast<int>(b.size())), 0);
+    sent.push_back(m);
+  });
+  for (int k = 0; k <= 300; ++k) injector.Poll(0.01 * k, {}, 100.0 + 0.01 * k);
+  ASSERT_EQ(sent.size(), 8u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(sent[k].command, estop_t::ENGAGE);
+  for (int k = 3; k < 8; ++k) EXPECT_EQ(sent[k].command, estop_t::RESET);
+  EXPECT_EQ(sent[0].source, "sag run --inject");
+  EXPECT_EQ(sent[0].reason, "estop:1+0.5");
+  EXPECT_TRUE(bus::Validate(sent[3], nullptr));
+  EXPECT_EQ(injector.results()[0].detail, "ENGAGE at 1.000 s, RESET at 1.500 s");
 }
 
 // Every channel has a type: its valid message decodes with the stamp asked for, and its
@@ -124,8 +155,8 @@ TEST(Inject, RejectsBadSpecsWithAReason) {
             "got '-1'");
   EXPECT_FALSE(ParseInjection("crash:sim@1", kProcs, &i, &error));
   EXPECT_EQ(error,
-            "--inject 'crash:sim@1': unknown kind 'crash' (kill, stop, loss, garbage, forge or "
-            "clock)");
+            "--inject 'crash:sim@1': unknown kind 'crash' (kill, stop, loss, garbage, forge, "
+            "clock or estop)");
   EXPECT_FALSE(ParseInjection("garbage:NOPE@100", kProcs, &i, &error));
   EXPECT_NE(error.find("no channel 'NOPE' (one of ROBOT_STATE, LEG_COMMAND"), std::string::npos)
       << error;
@@ -141,6 +172,8 @@ TEST(Inject, RejectsBadSpecsWithAReason) {
   EXPECT_EQ(error,
             "--inject 'forge:ROBOT_STATE': expected forge:CHANNEL@HZ (HZ datagrams per s of "
             "wall time)");
+  EXPECT_FALSE(ParseInjection("estop:soon", kProcs, &i, &error));
+  EXPECT_EQ(error, "--inject 'estop:soon': expected estop:T[+D] (T, D in s of sim time), got 'soon'");
   EXPECT_FALSE(ParseInjection("nonsense", kProcs, &i, &error));
 }
 

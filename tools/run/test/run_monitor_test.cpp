@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "quadsag/arm_command_t.hpp"
 #include "quadsag/bt_transition_t.hpp"
 
@@ -77,6 +79,37 @@ TEST(RunMonitor, ADropRestartsTheHoldAndLiftingWithoutFingersIsNotHeld) {
   EXPECT_FALSE(m.finished());
   m.OnSimTruth(Truth(17.0, 0.09, true));  // below the lift height
   EXPECT_FALSE(m.finished());
+}
+
+estop_t Estop(int8_t command) {
+  estop_t m{};
+  m.command = command;
+  m.source = "sim";
+  return m;
+}
+
+// The E-stop's damping lets the trunk down: while engaged and for estop_stand_grace after the
+// release a trunk on the ground is a sit-down; tipped over, or still down after the grace, a fall.
+TEST(RunMonitor, ATrunkOnTheGroundInAnEstopIsASitDownNotAFall) {
+  RunMonitor m({});
+  m.OnBtStatus(Bt(1.0, "approach"));
+  m.OnEstop(Estop(estop_t::ENGAGE));
+  m.OnSimTruth(Truth(3.0, 0.0, false, /*fallen=*/true));
+  m.OnSimTruth(Truth(5.0, 0.0, false, true));
+  m.OnEstop(Estop(estop_t::RELEASED));
+  m.OnSimTruth(Truth(7.0, 0.0, false, true));  // standing up
+  EXPECT_FALSE(m.finished());
+  m.OnSimTruth(Truth(8.0, 0.0, false, false));
+  m.OnSimTruth(Truth(10.1, 0.0, false, true));  // 5.1 s after the release: a fall
+  EXPECT_EQ(m.outcome().result, Result::kFell);
+
+  RunMonitor tipped({});
+  tipped.OnEstop(Estop(estop_t::ENGAGE));
+  sim_truth_t t = Truth(3.0, 0.0, false, true);
+  t.quat_WB[0] = std::cos(0.5);
+  t.quat_WB[1] = std::sin(0.5);  // rolled 1 rad
+  tipped.OnSimTruth(t);
+  EXPECT_EQ(tipped.outcome().result, Result::kFell);
 }
 
 TEST(RunMonitor, FallTimeoutAndError) {

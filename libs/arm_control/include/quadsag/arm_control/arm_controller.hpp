@@ -80,6 +80,9 @@ class ArmController {
                                   const sag_command_t& sag, int64_t utime);
   // No fresh ROBOT_STATE: hold the last good position with damping (MODE_HOLD_STALE_STATE).
   const ArmControllerOutput& HoldStale();
+  // E-stop engaged (the driver damps the robot): a damping-only command at the measured joints
+  // (kp = 0, no feed-forward), gripper held, base GAIT_DAMP, status MODE_ESTOP. No unit runs.
+  const ArmControllerOutput& Estop(const robot_state_t& state);
 
   const ArmControllerOutput& output() const { return out_; }
   const ArmControllerCounters& counters() const { return counters_; }

@@ -17,5 +17,6 @@ inline constexpr const char* kBtStatus = "BT_STATUS";
 inline constexpr const char* kHeartbeat = "HEARTBEAT";
 inline constexpr const char* kSimTruth = "SIM_TRUTH";
 inline constexpr const char* kSimControl = "SIM_CONTROL";
+inline constexpr const char* kEstop = "ESTOP";
 
 }  // namespace quadsag::bus::channels

@@ -286,4 +286,13 @@ inline sim_control_t SimControl(int seed = 1) {
   return m;
 }
 
+inline estop_t Estop(int seed = 1) {
+  estop_t m{};
+  m.utime = 1'800'000'000'000'000 + seed;  // the sender's wall clock
+  m.command = estop_t::ENGAGE;
+  m.source = "sag estop@operator";
+  m.reason = "test";
+  return m;
+}
+
 }  // namespace quadsag::bus::samples

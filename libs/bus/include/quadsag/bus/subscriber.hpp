@@ -145,9 +145,11 @@ class Subscriber final : public CountedChannel {
       ++counters_.rejected;
       return;
     }
-    // Heartbeats may carry 0 (no state seen yet) and SIM_CONTROL is not on the robot clock.
+    // Heartbeats may carry 0 (no state seen yet); SIM_CONTROL and ESTOP are not on the robot
+    // clock (an E-stop must never be refused for its stamp).
     if constexpr (!std::is_same_v<Msg, robot_state_t> && !std::is_same_v<Msg, camera_frame_t> &&
-                  !std::is_same_v<Msg, heartbeat_t> && !std::is_same_v<Msg, sim_control_t>) {
+                  !std::is_same_v<Msg, heartbeat_t> && !std::is_same_v<Msg, sim_control_t> &&
+                  !std::is_same_v<Msg, estop_t>) {
       if (!stamp_now_ && bus_.clock().established() &&
           !StampInWindow(scratch_.utime, bus_.clock().now_us(),
                          clock_behind_us_ < 0 ? bus_.clock().tolerance_us() : clock_behind_us_,

@@ -11,6 +11,7 @@
 #include "quadsag/camera_frame_t.hpp"
 #include "quadsag/detections_t.hpp"
 #include "quadsag/detector_target_t.hpp"
+#include "quadsag/estop_t.hpp"
 #include "quadsag/grasp_candidates_t.hpp"
 #include "quadsag/grasp_request_t.hpp"
 #include "quadsag/heartbeat_t.hpp"
@@ -43,6 +44,8 @@ bool Validate(const bt_status_t& m, std::string* why);
 bool Validate(const heartbeat_t& m, std::string* why);
 bool Validate(const sim_truth_t& m, std::string* why);
 bool Validate(const sim_control_t& m, std::string* why);
+// ENGAGE, RESET or RELEASED from a named source; the reason at most 256 bytes.
+bool Validate(const estop_t& m, std::string* why);
 
 // Limits the validators enforce, shared with the code that produces the messages.
 inline constexpr int kMaxImageSide = 4096;

@@ -70,6 +70,7 @@ struct SimNodeOptions {
   // Driver faults on purpose, for the conformance check (tools/sag driver-check) to catch.
   int state_decimation = 1;            // publish every Nth state only
   bool watchdog_enabled = true;
+  bool estop_enabled = true;           // false: ESTOP ignored (a driver without an E-stop)
 
   template <class A>
   void Serialize(A* a) {
@@ -85,6 +86,7 @@ struct SimNodeOptions {
     a->Visit("participants", &participants);
     a->VisitOptional("state_decimation", &state_decimation, config::Bounds{1, 1000});
     a->VisitOptional("watchdog_enabled", &watchdog_enabled);
+    a->VisitOptional("estop_enabled", &estop_enabled);
   }
   bool IsValid(std::string* error) const;
 };

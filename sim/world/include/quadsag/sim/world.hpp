@@ -119,6 +119,11 @@ class World {
   // Driver contract. Commands are stamped with the current sim time for the watchdog.
   void SetLegCommand(const leg_command_t& cmd);
   void SetArmCommand(const arm_command_t& cmd);
+  // E-stop: engaged, both subsystems are in joint damping from the next step on and commands
+  // are ignored (counted); released, they stay in damping until a command arrives after it.
+  void SetEstop(bool engaged);
+  bool estop() const { return estop_; }
+  const int64_t& estop_ignored_commands_ref() const { return estop_ignored_commands_; }
   // One physics step of options().step, with the low-level law evaluated first. An ODE error
   // inside the step ends the simulation: failure() says why, later steps do nothing.
   void Step();
@@ -164,6 +169,8 @@ class World {
   bool arm_damping_ = true;
   int64_t leg_watchdog_trips_ = 0;
   int64_t arm_watchdog_trips_ = 0;
+  bool estop_ = false;
+  int64_t estop_ignored_commands_ = 0;
   std::string failure_;  // set by an ODE error in Step()
 
   void StepPhysics();
