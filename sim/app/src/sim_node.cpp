@@ -537,6 +537,12 @@ std::unique_ptr<SimNode> SimNode::Create(bus::Bus& bus, const model::RobotDescri
   s.heartbeat.Track(*s.leg_sub);
   s.heartbeat.Track(*s.arm_sub);
   s.heartbeat.Track(*s.control_sub);
+  // The lockstep answers and the heartbeats it listens to: their drops too.
+  s.heartbeat.Track(*s.sag_sub);
+  s.heartbeat.Track(*s.det_sub);
+  s.heartbeat.Track(*s.grasp_req_sub);
+  s.heartbeat.Track(*s.grasp_sub);
+  s.heartbeat.Track(*s.heartbeat_sub);
   s.heartbeat.Track(s.state_pub);
   s.heartbeat.Track(s.camera_pub);
   s.heartbeat.TrackCounter("lockstep_timeouts", &s.counters.lockstep_timeouts);
