@@ -42,6 +42,7 @@ class ArmControllerNode {
   const arm_control::ArmController& controller() const { return controller_; }
   int64_t states() const { return states_; }
   int64_t publish_failures() const { return publish_failures_; }
+  const bus::HeartbeatPublisher& heartbeat() const { return heartbeat_; }
 
  private:
   void OnState(const robot_state_t& state);

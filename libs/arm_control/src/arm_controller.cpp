@@ -246,6 +246,16 @@ const ArmControllerOutput& ArmController::HoldStale() {
 
 const ArmControllerOutput& ArmController::Estop(const robot_state_t& state) {
   MakeHoldCommand(state.utime);
+  // The status still says where the arm is (the supervisor and the logs read it), from the
+  // first state on: a controller may start while the E-stop is engaged.
+  if (ReadArmTick(state, &arm_, &tick_)) {
+    last_state_utime_ = state.utime;
+    static const sag_command_t kNoUnits{};
+    FillStatus(state, kNoUnits, 0, 0);
+  } else if (out_.status.quat_B_ee[0] == 0 && out_.status.quat_B_ee[1] == 0 &&
+             out_.status.quat_B_ee[2] == 0 && out_.status.quat_B_ee[3] == 0) {
+    out_.status.quat_B_ee[0] = 1;  // never a state seen: a valid, neutral status
+  }
   arm_command_t& c = out_.arm;
   for (int i = 0; i < 7; ++i) {
     c.tau_ff[i] = 0;

@@ -282,7 +282,7 @@ bool Validate(const arm_status_t& m, std::string* why) {
   c.UnitQuaternion("quat_B_ee", m.quat_B_ee).Finite("p_W_ee", m.p_W_ee, 3);
   c.Finite("image_error_px", m.image_error_px, 2).Finite("image_error_norm", m.image_error_norm);
   c.Finite("ee_object_distance", m.ee_object_distance).Finite("yaw_error", m.yaw_error);
-  c.Finite("gripper_opening", m.gripper_opening).Enum("mode", m.mode, 0, 2);
+  c.Finite("gripper_opening", m.gripper_opening).Enum("mode", m.mode, 0, 3);
   return c.ok();
 }
 

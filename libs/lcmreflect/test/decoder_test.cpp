@@ -21,6 +21,7 @@
 #include "quadsag/detection_t.hpp"
 #include "quadsag/detections_t.hpp"
 #include "quadsag/detector_target_t.hpp"
+#include "quadsag/estop_t.hpp"
 #include "quadsag/grasp_candidates_t.hpp"
 #include "quadsag/grasp_request_t.hpp"
 #include "quadsag/grasp_t.hpp"
@@ -116,6 +117,7 @@ void Fill(Filler& f, sag_command_t& m) {
   f.V(m.ee_object_distance), f.Bool(m.has_grasp), f.V(m.grasp), f.V(m.gripper_mode);
   f.V(m.gripper_force);
 }
+void Fill(Filler& f, estop_t& m) { f.V(m.utime), f.V(m.command), f.V(m.source), f.V(m.reason); }
 void Fill(Filler& f, sim_control_t& m) {
   f.V(m.utime), f.V(m.command), f.V(m.scenario_path), f.V(m.body), f.V(m.p_W), f.V(m.quat_W);
   f.V(m.v_W), f.V(m.w_W), f.V(m.force_W), f.V(m.duration);
@@ -219,6 +221,7 @@ TEST(DecoderTest, EveryProjectTypeRoundTrips) {
   RoundTrip<quadsag::detection_t>(registry, "detection_t", checked);
   RoundTrip<quadsag::detections_t>(registry, "detections_t", checked);
   RoundTrip<quadsag::detector_target_t>(registry, "detector_target_t", checked);
+  RoundTrip<quadsag::estop_t>(registry, "estop_t", checked);
   RoundTrip<quadsag::grasp_candidates_t>(registry, "grasp_candidates_t", checked);
   RoundTrip<quadsag::grasp_request_t>(registry, "grasp_request_t", checked);
   RoundTrip<quadsag::grasp_t>(registry, "grasp_t", checked);

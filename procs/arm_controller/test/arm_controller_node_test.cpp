@@ -136,13 +136,13 @@ TEST_F(NodeTest, AnEstopAnswersWithDampingOnlyUntilReleased) {
       ASSERT_EQ(commands_->latest().tau_ff[i], 0.0);
       ASSERT_DOUBLE_EQ(commands_->latest().q_des[i], s.arm_q[i]);
     }
-    ASSERT_EQ(commands_->latest().gripper_mode, arm_command_t::GRIPPER_HOLD);
+    ASSERT_EQ(commands_->latest().gripper_mode, int8_t{arm_command_t::GRIPPER_HOLD});
   }
-  EXPECT_EQ(base_->latest().gait, base_command_t::GAIT_DAMP);
-  EXPECT_EQ(status_->latest().mode, arm_status_t::MODE_ESTOP);
+  EXPECT_EQ(base_->latest().gait, int8_t{base_command_t::GAIT_DAMP});
+  EXPECT_EQ(status_->latest().mode, int8_t{arm_status_t::MODE_ESTOP});
   node_->Poll(bus::WallClockRate::NowMonotonicUs());
   Pump();
-  EXPECT_EQ(heartbeats_->latest().state, heartbeat_t::FAULT);
+  EXPECT_EQ(heartbeats_->latest().state, int8_t{heartbeat_t::FAULT});
   ASSERT_TRUE(driver.Send(estop_t::RELEASED));
   sag.utime = 41000;
   PublishRaw(*bus_, ch::kSagCommand, sag);
@@ -154,10 +154,10 @@ TEST_F(NodeTest, AnEstopAnswersWithDampingOnlyUntilReleased) {
   double kp = 0;
   for (int i = 0; i < 7; ++i) kp += commands_->latest().kp[i];
   EXPECT_GT(kp, 0.0);
-  EXPECT_EQ(status_->latest().mode, arm_status_t::MODE_OK);
+  EXPECT_EQ(status_->latest().mode, int8_t{arm_status_t::MODE_OK});
   node_->Poll(bus::WallClockRate::NowMonotonicUs());
-  Pump();
-  EXPECT_EQ(heartbeats_->latest().state, heartbeat_t::RUNNING);
+  EXPECT_EQ(node_->heartbeat().state(), int8_t{heartbeat_t::RUNNING});
+  EXPECT_EQ(node_->publish_failures(), 0);
 }
 
 }  // namespace

@@ -41,6 +41,7 @@ int64_t Now() { return quadsag::bus::WallClockRate::NowMonotonicUs(); }
 
 int main(int argc, char** argv) {
   namespace bus = quadsag::bus;
+  using quadsag::estop_t;
   bool reset = false;
   std::string reason, url, driver = "sim";
   double timeout_s = 1.0;

@@ -66,8 +66,8 @@ TEST(Inject, EngagesTheEstopAtItsTimeAndResetsItLater) {
   });
   for (int k = 0; k <= 300; ++k) injector.Poll(0.01 * k, {}, 100.0 + 0.01 * k);
   ASSERT_EQ(sent.size(), 8u);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(sent[k].command, estop_t::ENGAGE);
-  for (int k = 3; k < 8; ++k) EXPECT_EQ(sent[k].command, estop_t::RESET);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(sent[k].command, int8_t{estop_t::ENGAGE});
+  for (int k = 3; k < 8; ++k) EXPECT_EQ(sent[k].command, int8_t{estop_t::RESET});
   EXPECT_EQ(sent[0].source, "sag run --inject");
   EXPECT_EQ(sent[0].reason, "estop:1+0.5");
   EXPECT_TRUE(bus::Validate(sent[3], nullptr));
