@@ -309,7 +309,7 @@ void Injector::PollEstop(std::size_t k, double sim_t, double wall_now,
     r.fired = true;
     r.sim_time = sim_t;
     for (int i = 0; i < 3; ++i) send(estop_t::ENGAGE);  // datagrams get lost
-    r.detail = "ENGAGE at " + Fixed(sim_t, 3) + " s";
+    r.detail = "ENGAGE";
     lines->push_back(r.spec + ": ESTOP ENGAGE at " + Fixed(sim_t, 3) + " s of sim time");
     return;
   }
@@ -318,7 +318,7 @@ void Injector::PollEstop(std::size_t k, double sim_t, double wall_now,
   send(estop_t::RESET);
   st.next_reset_wall = wall_now + 0.2;
   if (st.resets++ == 0) {
-    r.detail += ", RESET at " + Fixed(sim_t, 3) + " s";
+    r.detail += ", RESET " + Fixed(sim_t - r.sim_time, 3) + " s later";
     lines->push_back(r.spec + ": ESTOP RESET at " + Fixed(sim_t, 3) + " s of sim time");
   }
 }

@@ -71,7 +71,7 @@ TEST(Inject, EngagesTheEstopAtItsTimeAndResetsItLater) {
   EXPECT_EQ(sent[0].source, "sag run --inject");
   EXPECT_EQ(sent[0].reason, "estop:1+0.5");
   EXPECT_TRUE(bus::Validate(sent[3], nullptr));
-  EXPECT_EQ(injector.results()[0].detail, "ENGAGE at 1.000 s, RESET at 1.500 s");
+  EXPECT_EQ(injector.results()[0].detail, "ENGAGE, RESET 0.500 s later");
 }
 
 // Every channel has a type: its valid message decodes with the stamp asked for, and its
