@@ -415,9 +415,12 @@ struct SimNode::Impl {
   void UpdateHeartbeat() {
     const bool degraded = world->leg_damping() || world->arm_damping();
     std::string detail;
-    if (world->estop()) detail += estop.latch().Describe() + ": damping, latched until reset ";
-    if (world->leg_damping()) detail += "legs damping (no fresh LEG_COMMAND) ";
-    if (world->arm_damping()) detail += "arm damping (no fresh ARM_COMMAND) ";
+    if (world->estop()) {
+      detail += estop.latch().Describe() + ": damping, latched until reset ";
+    } else {
+      if (world->leg_damping()) detail += "legs damping (no fresh LEG_COMMAND) ";
+      if (world->arm_damping()) detail += "arm damping (no fresh ARM_COMMAND) ";
+    }
     if (paused) detail += "paused";
     watchdog_state = (world->leg_damping() ? 1 : 0) + (world->arm_damping() ? 2 : 0);
     heartbeat.SetState(degraded || paused ? heartbeat_t::DEGRADED : heartbeat_t::RUNNING, detail);

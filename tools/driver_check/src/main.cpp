@@ -148,8 +148,9 @@ class Checker {
 
   void OnHeartbeat(const heartbeat_t& h) {
     observer_.OnHeartbeat(h, Now());
-    if (damping_seen_ && h.process == args_.check.driver_name && h.state == heartbeat_t::DEGRADED) {
-      degraded_seen_ = true;
+    if (damping_seen_ && !degraded_seen_ && h.process == args_.check.driver_name &&
+        h.state == heartbeat_t::DEGRADED) {
+      degraded_seen_ = true;  // the first: the watchdog's (a later one may be the E-stop's)
       degraded_detail_ = h.detail;
     }
   }
