@@ -30,7 +30,7 @@ if(BUILD_TESTING AND TARGET quadsag_run)
 
   # The matrix: full lockstep missions of the bottle on the ground with one fault each; each
   # passes only when the bottle is grasped (exit 0). Run folders in <build>/faults/<case>.
-  # The first case is in every test run (tools/sag test, CI); the other (40-60 s of wall time)
+  # Three cases are in every test run (tools/sag test, CI); the others (40-60 s of wall time)
   # only with `ctest -C faults -L faults`. No stall case yet: a stall of the arm controller
   # grasped in 2 of 3 runs at 2 s and 1 of 2 at 0.2 s (see the README, "Fault injection").
   set(scenario ${PROJECT_SOURCE_DIR}/configs/scenarios/thesis/grasp_bottle_ground.yaml)
