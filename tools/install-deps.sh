@@ -9,6 +9,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev
   libeigen3-dev libopencv-dev libpcl-dev libode-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
+  libssl-dev  # HMAC-SHA256 of the authenticated bus (libcrypto)
   iproute2 util-linux procps
   nftables  # sag run --inject loss:P where the kernel has no sch_netem (tc netem)
 )

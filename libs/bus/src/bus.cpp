@@ -1,5 +1,7 @@
 #include "quadsag/bus/bus.hpp"
 
+#include <errno.h>
+
 #include <cstdlib>
 
 namespace quadsag::bus {
@@ -13,7 +15,31 @@ std::string ResolveLcmUrl(const std::string& explicit_url, const std::string& co
 }
 
 std::unique_ptr<Bus> Bus::Open(const std::string& url, std::string* error) {
-  std::unique_ptr<Bus> bus(new Bus(url));
+  return Open(url, BusOptions{}, error);
+}
+
+std::unique_ptr<Bus> Bus::Open(const std::string& url, const BusOptions& options,
+                               std::string* error) {
+  std::string key_file = options.key_file;
+  if (key_file.empty() && !options.ignore_environment) {
+    if (const char* env = std::getenv(kBusKeyFileEnv); env != nullptr) key_file = env;
+  }
+  std::optional<BusKey> key;
+  if (!key_file.empty()) {
+    BusKey k{};
+    std::string why;
+    if (!LoadBusKey(key_file, &k, &why)) {
+      if (error) *error = "authenticated bus: " + why;
+      return nullptr;
+    }
+    key = k;
+  }
+  std::string name = options.process_name;
+  if (name.empty()) {
+    const char* env = std::getenv("QUADSAG_PROCESS_NAME");
+    name = env != nullptr && env[0] != '\0' ? env : program_invocation_short_name;
+  }
+  std::unique_ptr<Bus> bus(new Bus(url, std::make_unique<BusAuth>(MakeSourceId(name), key)));
   if (!bus->lcm_.good()) {
     if (error) *error = "cannot open the LCM bus at '" + url + "'";
     return nullptr;

@@ -46,11 +46,17 @@ TEST(Heartbeat, CarriesStateLoopStatisticsAndDropCounters) {
   EXPECT_EQ(m.ticks, 2);
   EXPECT_DOUBLE_EQ(m.period_mean_us, 4000);
   EXPECT_DOUBLE_EQ(m.compute_max_us, 30);
-  ASSERT_EQ(m.num_counters, 5);
+  ASSERT_EQ(m.num_counters, 8);
   EXPECT_EQ(m.counter_names[1], "ROBOT_STATE.rejected");
   EXPECT_EQ(m.counter_values[1], 1);
-  EXPECT_EQ(m.counter_names[4], "lockstep_timeouts");
-  EXPECT_EQ(m.counter_values[4], 7);
+  // The authenticated bus's drops and the number of senders heard (none: the test's raw
+  // datagram has no trailer, so no sender id).
+  EXPECT_EQ(m.counter_names[4], "ROBOT_STATE.unauthenticated");
+  EXPECT_EQ(m.counter_names[5], "ROBOT_STATE.replayed");
+  EXPECT_EQ(m.counter_names[6], "ROBOT_STATE.publishers");
+  EXPECT_EQ(m.counter_values[6], 0);
+  EXPECT_EQ(m.counter_names[7], "lockstep_timeouts");
+  EXPECT_EQ(m.counter_values[7], 7);
   EXPECT_TRUE(hb.Update(2, /*force=*/true));
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "quadsag/bus/auth.hpp"
 #include "quadsag/bus/clock.hpp"
 
 namespace quadsag::bus {
@@ -20,10 +21,27 @@ inline constexpr const char* kDefaultLcmUrl =
 // LCM_DEFAULT_URL environment variable, else `config_url`, else kDefaultLcmUrl.
 std::string ResolveLcmUrl(const std::string& explicit_url = "", const std::string& config_url = "");
 
+// The environment variable that names the bus key file (quadsag/bus/auth.hpp); the launcher sets
+// it for every process of a graph with `bus_key_file`.
+inline constexpr const char* kBusKeyFileEnv = "QUADSAG_BUS_KEY_FILE";
+
+struct BusOptions {
+  // Key file of an authenticated bus; empty: the one kBusKeyFileEnv names, if any.
+  std::string key_file;
+  // Ignore kBusKeyFileEnv: an open bus unless key_file is set (tests, and the fault injector,
+  // which must not sign what it forges).
+  bool ignore_environment = false;
+  // Name the source id is made from; empty: QUADSAG_PROCESS_NAME, else the program's name.
+  std::string process_name;
+};
+
 class Bus {
  public:
   // Returns nullptr and sets *error when LCM cannot be initialised for `url`.
+  // With a key file (options or environment) that cannot be loaded, the reason is in *error.
   static std::unique_ptr<Bus> Open(const std::string& url, std::string* error);
+  static std::unique_ptr<Bus> Open(const std::string& url, const BusOptions& options,
+                                   std::string* error);
 
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
@@ -41,12 +59,17 @@ class Bus {
   // The robot clock of this process, kept from ROBOT_STATE and CAMERA (quadsag/bus/clock.hpp).
   RobotClock& clock() { return clock_; }
   const RobotClock& clock() const { return clock_; }
+  // This process's sender identity and, on an authenticated bus, its key.
+  BusAuth& auth() { return *auth_; }
+  const BusAuth& auth() const { return *auth_; }
 
  private:
-  explicit Bus(const std::string& url) : lcm_(url), url_(url) {}
+  Bus(const std::string& url, std::unique_ptr<BusAuth> auth)
+      : lcm_(url), url_(url), auth_(std::move(auth)) {}
   lcm::LCM lcm_;
   std::string url_;
   RobotClock clock_;
+  std::unique_ptr<BusAuth> auth_;
 };
 
 }  // namespace quadsag::bus

@@ -10,6 +10,12 @@ struct ChannelCounters {
   uint64_t rejected = 0;       // failed validation (not delivered / not sent)
   uint64_t decode_errors = 0;  // malformed bytes or wrong fingerprint
   uint64_t send_errors = 0;    // publish failed
+  // Subscribers only (quadsag/bus/auth.hpp): dropped on a keyed bus for a missing or bad MAC,
+  // and for a sequence that is not after its sender's latest or not fresh; senders heard on the
+  // channel within the last second (more than one: a warning).
+  uint64_t unauthenticated = 0;
+  uint64_t replayed = 0;
+  uint64_t publishers = 0;
 };
 
 // Anything whose counters a heartbeat can report.

@@ -1,10 +1,13 @@
 #pragma once
-// Typed publisher with a preallocated encode buffer: a fixed-size message is encoded and sent
-// without touching the heap after the first publish.
+// Typed publisher with a preallocated encode buffer: a fixed-size message is encoded, given its
+// trailer (sender, sequence and, on a keyed bus, a MAC: quadsag/bus/auth.hpp) and sent without
+// touching the heap after the first publish.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "quadsag/bus/auth.hpp"
 #include "quadsag/bus/bus.hpp"
 #include "quadsag/bus/counters.hpp"
 #include "quadsag/bus/validate.hpp"
@@ -19,7 +22,9 @@ class Publisher final : public CountedChannel {
   Publisher(Bus& bus, std::string channel, std::size_t reserve_bytes = 0, bool validate = true)
       : bus_(bus), channel_(std::move(channel)), validate_(validate) {
     Msg empty{};
-    buffer_.resize(std::max<std::size_t>(reserve_bytes, empty.getEncodedSize()));
+    buffer_.resize(std::max<std::size_t>(reserve_bytes, empty.getEncodedSize()) +
+                   kSignedTrailerBytes);
+    if (bus_.auth().keyed()) mac_ = std::make_unique<Mac>(*bus_.auth().key());
   }
 
   // Returns false (and counts why) if the message is invalid or could not be sent.
@@ -34,13 +39,20 @@ class Publisher final : public CountedChannel {
       last_error_ = "cannot compute the encoded size";
       return false;
     }
-    if (static_cast<std::size_t>(size) > buffer_.size()) buffer_.resize(size);
+    const std::size_t needed = static_cast<std::size_t>(size) + kSignedTrailerBytes;
+    if (needed > buffer_.size()) buffer_.resize(needed);
     if (msg.encode(buffer_.data(), 0, size) != size) {
       ++counters_.decode_errors;
       last_error_ = "encode failed";
       return false;
     }
-    if (bus_.lcm().publish(channel_, buffer_.data(), static_cast<unsigned>(size)) != 0) {
+    const std::size_t datagram = Seal(bus_.auth(), mac_.get(), channel_, buffer_.data(),
+                                      static_cast<std::size_t>(size), &last_error_);
+    if (datagram == 0) {
+      ++counters_.send_errors;
+      return false;
+    }
+    if (bus_.lcm().publish(channel_, buffer_.data(), static_cast<unsigned>(datagram)) != 0) {
       ++counters_.send_errors;
       last_error_ = "lcm publish failed";
       return false;
@@ -59,6 +71,7 @@ class Publisher final : public CountedChannel {
   std::string channel_;
   bool validate_;
   std::vector<uint8_t> buffer_;
+  std::unique_ptr<Mac> mac_;  // keyed bus only
   ChannelCounters counters_;
   std::string last_error_;
 };

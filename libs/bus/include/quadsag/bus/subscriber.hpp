@@ -2,12 +2,16 @@
 // Typed subscriber: checks each datagram against the schema (quadsag/bus/wire.hpp), decodes it
 // into a message it owns (no allocation for fixed-size types), runs the message type's
 // validation hook, counts rejects and decode errors, and keeps the latest valid message with its
-// receive time. An optional callback sees every valid message in order.
+// receive time. An optional callback sees every valid message in order. Before any of that, the
+// datagram's trailer is checked (quadsag/bus/auth.hpp): on a keyed bus an unsigned, forged or
+// replayed datagram is a counted drop; on any bus a second sender on the channel is a warning.
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <type_traits>
 
+#include "quadsag/bus/auth.hpp"
 #include "quadsag/bus/bus.hpp"
 #include "quadsag/bus/counters.hpp"
 #include "quadsag/bus/validate.hpp"
@@ -29,7 +33,8 @@ class Subscriber final : public CountedChannel {
       : bus_(bus),
         channel_(std::move(channel)),
         callback_(std::move(callback)),
-        validator_(validator) {
+        validator_(validator),
+        guard_(channel_, bus_.auth().key()) {
     // A plain function with a context pointer: LCM 1.3.1's member-function subscribe trips the
     // sanitizers (misaligned member access in its handler wrapper).
     subscription_ = bus_.lcm().subscribeFunction(channel_, &Subscriber::Trampoline, this);
@@ -93,9 +98,34 @@ class Subscriber final : public CountedChannel {
     self->OnRaw(rbuf, channel);
   }
   void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+    std::size_t size = 0;
+    const auto verdict = guard_.Check(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size,
+                                      WallClockUs(), &size, &last_error_);
+    counters_.publishers = static_cast<uint64_t>(guard_.active_publishers());
+    if (verdict != ChannelGuard::Verdict::kAccept) {
+      // Stopping is always safe: an E-stop ENGAGE is obeyed even unsigned (a forged one can only
+      // stop the robot); its RESET and RELEASED must be signed.
+      if constexpr (std::is_same_v<Msg, estop_t>) {
+        if (SafeDecode(rbuf->data, size, &scratch_, nullptr) &&
+            scratch_.command == estop_t::ENGAGE && Validate(scratch_, &last_error_)) {
+          ++counters_.unauthenticated;
+          Deliver(rbuf);
+          return;
+        }
+      }
+      ++(verdict == ChannelGuard::Verdict::kReplayed ? counters_.replayed
+                                                     : counters_.unauthenticated);
+      return;
+    }
+    // Heartbeats and E-stops have many senders by design.
+    if constexpr (!std::is_same_v<Msg, heartbeat_t> && !std::is_same_v<Msg, estop_t>) {
+      std::string warning;
+      if (guard_.TakeSecondPublisher(&warning))
+        std::fprintf(stderr, "warning: %s\n", warning.c_str());
+    }
     // Checked against the schema before the generated decoder allocates anything; a malformed
     // datagram (negative length, huge count, truncated, wrong type) is a counted drop.
-    if (!SafeDecode(rbuf->data, rbuf->data_size, &scratch_, &last_error_)) {
+    if (!SafeDecode(rbuf->data, size, &scratch_, &last_error_)) {
       ++counters_.decode_errors;
       return;
     }
@@ -159,6 +189,10 @@ class Subscriber final : public CountedChannel {
         return;
       }
     }
+    Deliver(rbuf);
+  }
+
+  void Deliver(const lcm::ReceiveBuffer* rbuf) {
     // Rotate the three buffers without copying: scratch -> latest -> previous -> scratch.
     std::swap(previous_, latest_);
     std::swap(latest_, scratch_);
@@ -188,6 +222,7 @@ class Subscriber final : public CountedChannel {
   std::string channel_;
   Callback callback_;
   Validator validator_;
+  ChannelGuard guard_;
   lcm::Subscription* subscription_ = nullptr;
   Msg scratch_{};
   Msg latest_{};
