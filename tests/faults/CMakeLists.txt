@@ -64,4 +64,14 @@ if(BUILD_TESTING AND TARGET quadsag_run)
         --log ${PROJECT_BINARY_DIR}/faults/${name})
     set_tests_properties(faults_${name} PROPERTIES LABELS faults TIMEOUT 600 PROCESSORS 2)
   endforeach()
+
+  # An authenticated bus (in every test run): forged-but-valid messages on five channels at
+  # 100 Hz, none accepted, the bottle grasped.
+  if(TARGET quadsag_keygen)
+    add_test(NAME faults_keyed_forgeries
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_keyed_forgeries_test.sh
+        $<TARGET_FILE:quadsag_run> $<TARGET_FILE:quadsag_keygen> ${scenario}
+        ${PROJECT_BINARY_DIR}/faults/keyed_forgeries)
+    set_tests_properties(faults_keyed_forgeries PROPERTIES LABELS faults TIMEOUT 600 PROCESSORS 2)
+  endif()
 endif()

@@ -5,8 +5,8 @@ quadsag_add_library(launcher
   PUBLIC_DEPS quadsag::config
   PRIVATE_DEPS quadsag::lcmtypes quadsag::bus)
 
-quadsag_add_executable(quadsag_launch SOURCES main.cpp DEPS quadsag::launcher)
-quadsag_add_executable(quadsag_heartbeat_node SOURCES heartbeat_node.cpp DEPS quadsag::lcmtypes)
+quadsag_add_executable(quadsag_launch SOURCES main.cpp DEPS quadsag::launcher quadsag::bus)
+quadsag_add_executable(quadsag_heartbeat_node SOURCES heartbeat_node.cpp DEPS quadsag::bus)
 # Side by side in bin/: the launcher puts its own folder first on its children's PATH.
 set_target_properties(quadsag_launch quadsag_heartbeat_node PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -11,9 +11,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <lcm/lcm-cpp.hpp>
 #include <string>
 
+#include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/publisher.hpp"
 #include "quadsag/heartbeat_t.hpp"
 
 namespace {
@@ -117,12 +118,15 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
   }
 
-  lcm::LCM lcm;
-  if (!lcm.good()) {
-    std::fprintf(stderr, "%s: cannot open the LCM bus (LCM_DEFAULT_URL=%s)\n", name.c_str(),
+  // Through the project's bus: on a keyed graph ($QUADSAG_BUS_KEY_FILE) it signs like any node.
+  std::string error;
+  auto bus = quadsag::bus::Bus::Open(quadsag::bus::ResolveLcmUrl(), &error);
+  if (bus == nullptr) {
+    std::fprintf(stderr, "%s: %s (LCM_DEFAULT_URL=%s)\n", name.c_str(), error.c_str(),
                  std::getenv("LCM_DEFAULT_URL") ? std::getenv("LCM_DEFAULT_URL") : "");
     return 3;
   }
+  quadsag::bus::Publisher<quadsag::heartbeat_t> heartbeats(*bus, "HEARTBEAT", 1024);
   char host[256] = {0};
   gethostname(host, sizeof(host) - 1);
 
@@ -149,8 +153,9 @@ int main(int argc, char** argv) {
       return static_cast<int>(exit_code);
     }
     hb.wall_utime = WallUs();
-    if (lcm.publish("HEARTBEAT", &hb) != 0) {
-      std::fprintf(stderr, "%s: publish failed\n", name.c_str());
+    if (!heartbeats.Publish(hb)) {
+      std::fprintf(stderr, "%s: publish failed: %s\n", name.c_str(),
+                   heartbeats.last_error().c_str());
     }
     if (hb.ticks == 0) {
       std::printf("%s: first heartbeat at mono %.6f\n", name.c_str(), now);
@@ -164,7 +169,7 @@ int main(int argc, char** argv) {
   }
   hb.state = quadsag::heartbeat_t::STOPPING;
   hb.wall_utime = WallUs();
-  lcm.publish("HEARTBEAT", &hb);
+  heartbeats.Publish(hb);
   std::printf("%s: stopping after %lld heartbeats\n", name.c_str(),
               static_cast<long long>(hb.ticks));
   return 0;

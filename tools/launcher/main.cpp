@@ -10,6 +10,7 @@
 #include <ctime>
 #include <string>
 
+#include "quadsag/bus/bus.hpp"
 #include "quadsag/launcher/graph.hpp"
 #include "quadsag/launcher/launcher.hpp"
 
@@ -30,6 +31,9 @@ options:
                     heartbeats
   --lcm-url URL     bus URL (default: $LCM_DEFAULT_URL, else the graph's lcm_url, else
                     udpm://239.255.76.67:7667?ttl=0); exported to children as LCM_DEFAULT_URL
+  --key FILE        authenticated bus: every process signs and checks with this key
+                    (default: $QUADSAG_BUS_KEY_FILE, else the graph's bus_key_file; a file
+                    outside the repository, made by `tools/sag keygen FILE`)
   --isolated        run in a private network namespace with loopback multicast; falls back
                     to the current namespace with ttl=0 when none can be made
   --isolated=strict same, but fail when no namespace can be made
@@ -72,6 +76,7 @@ int main(int argc, char** argv) {
   namespace ql = quadsag::launcher;
   ql::LaunchOptions options;
   std::string url_flag;
+  std::string key_flag;
   std::string isolated;  // "", "fallback", "strict"
   bool no_color = false;
   for (int i = 1; i < argc; ++i) {
@@ -92,12 +97,14 @@ int main(int argc, char** argv) {
       isolated = "strict";
     } else if (arg == "--no-color") {
       no_color = true;
-    } else if (arg == "--run-dir" || arg == "--host" || arg == "--lcm-url" || arg == "--duration") {
+    } else if (arg == "--run-dir" || arg == "--host" || arg == "--lcm-url" || arg == "--duration" ||
+               arg == "--key") {
       const char* v = value(arg.c_str());
       if (!v || !*v) return UsageError(arg + ": missing value");
       if (arg == "--run-dir") options.run_dir = v;
       if (arg == "--host") options.host = v;
       if (arg == "--lcm-url") url_flag = v;
+      if (arg == "--key") key_flag = v;
       if (arg == "--duration") {
         char* end = nullptr;
         errno = 0;
@@ -137,6 +144,11 @@ int main(int argc, char** argv) {
     }
   }
   options.lcm_url = ql::ResolveLcmUrl(url_flag, std::getenv("LCM_DEFAULT_URL"), graph.lcm_url);
+  if (!ql::ResolveBusKeyFile(key_flag, std::getenv(quadsag::bus::kBusKeyFileEnv),
+                             graph.bus_key_file, &options.bus_key_file, &error)) {
+    std::fprintf(stderr, "quadsag_launch: authenticated bus: %s\n", error.c_str());
+    return kExitUsage;
+  }
 
   if (!isolated.empty()) {
     const ql::Isolation iso = ql::EnterPrivateNetwork(&error);

@@ -89,8 +89,8 @@ bool ParseBusKey(std::string_view text, BusKey* key, std::string* error) {
     digits.push_back(c);
   }
   if (digits.size() != 2 * key->size()) {
-    *error = "a bus key is 64 hex digits; this one has " + std::to_string(digits.size()) +
-             " characters";
+    *error =
+        "a bus key is 64 hex digits; this one has " + std::to_string(digits.size()) + " characters";
     return false;
   }
   for (std::size_t i = 0; i < key->size(); ++i) {
@@ -98,9 +98,12 @@ bool ParseBusKey(std::string_view text, BusKey* key, std::string* error) {
     for (int k = 0; k < 2; ++k) {
       const char c = digits[2 * i + static_cast<std::size_t>(k)];
       unsigned d = 0;
-      if (c >= '0' && c <= '9') d = static_cast<unsigned>(c - '0');
-      else if (c >= 'a' && c <= 'f') d = static_cast<unsigned>(c - 'a' + 10);
-      else if (c >= 'A' && c <= 'F') d = static_cast<unsigned>(c - 'A' + 10);
+      if (c >= '0' && c <= '9')
+        d = static_cast<unsigned>(c - '0');
+      else if (c >= 'a' && c <= 'f')
+        d = static_cast<unsigned>(c - 'a' + 10);
+      else if (c >= 'A' && c <= 'F')
+        d = static_cast<unsigned>(c - 'A' + 10);
       else {
         *error = std::string("a bus key is 64 hex digits; found '") + c + "' at position " +
                  std::to_string(2 * i + static_cast<std::size_t>(k) + 1);
@@ -245,8 +248,7 @@ bool Mac::Compute(std::string_view channel, const uint8_t* payload, std::size_t 
       EVP_MAC_update(state_->ctx, payload, payload_size) == 1 &&
       EVP_MAC_update(state_->ctx, sequence_and_source, 12) == 1 &&
       EVP_MAC_final(state_->ctx, out, &length, kMacBytes) == 1 && length == kMacBytes;
-  if (!ok && why != nullptr)
-    *why = state_->ok ? OpenSslError("HMAC-SHA256 failed") : state_->error;
+  if (!ok && why != nullptr) *why = state_->ok ? OpenSslError("HMAC-SHA256 failed") : state_->error;
   return ok;
 }
 
@@ -285,20 +287,20 @@ ChannelGuard::Verdict ChannelGuard::Check(const uint8_t* data, std::size_t size,
   }
   if (!t.present || !t.is_signed) {
     if (why != nullptr)
-      *why = channel_ + ": " + (t.present ? "an unsigned datagram" : "a datagram without a trailer") +
+      *why = channel_ + ": " +
+             (t.present ? "an unsigned datagram" : "a datagram without a trailer") +
              " on a keyed bus (source " + Hex32(t.source) + ")";
     return Verdict::kUnauthenticated;
   }
   uint8_t expected[kMacBytes];
   std::string mac_error;
-  if (!mac_->Compute(channel_, data, t.payload_size, data + t.payload_size, expected,
-                     &mac_error) ||
+  if (!mac_->Compute(channel_, data, t.payload_size, data + t.payload_size, expected, &mac_error) ||
       !SameMac(expected, t.mac)) {
     if (why != nullptr)
-      *why = channel_ + ": " +
-             (mac_error.empty() ? "bad MAC (a forgery, another key, or bytes changed)"
-                                : mac_error) +
-             ", claimed source " + Hex32(t.source);
+      *why =
+          channel_ + ": " +
+          (mac_error.empty() ? "bad MAC (a forgery, another key, or bytes changed)" : mac_error) +
+          ", claimed source " + Hex32(t.source);
     return Verdict::kUnauthenticated;
   }
   const uint64_t now = static_cast<uint64_t>(now_us);
@@ -329,7 +331,8 @@ ChannelGuard::Verdict ChannelGuard::Check(const uint8_t* data, std::size_t size,
 void ChannelGuard::Note(uint32_t id, uint64_t sequence, int64_t now_us) {
   Source* slot = nullptr;
   for (int i = 0; i < source_count_; ++i)
-    if (sources_[static_cast<std::size_t>(i)].id == id) slot = &sources_[static_cast<std::size_t>(i)];
+    if (sources_[static_cast<std::size_t>(i)].id == id)
+      slot = &sources_[static_cast<std::size_t>(i)];
   if (slot == nullptr) {
     if (source_count_ < kMaxSources) {
       slot = &sources_[static_cast<std::size_t>(source_count_++)];
@@ -358,7 +361,8 @@ bool ChannelGuard::TakeSecondPublisher(std::string* why) {
   if (why != nullptr) {
     *why = channel_ + ": " + std::to_string(active_) + " publishers within " +
            std::to_string(kActiveUs / 1000) + " ms (sources";
-    for (int i = 0; i < source_count_; ++i) *why += " " + Hex32(sources_[static_cast<std::size_t>(i)].id);
+    for (int i = 0; i < source_count_; ++i)
+      *why += " " + Hex32(sources_[static_cast<std::size_t>(i)].id);
     *why += "): a second sender on the bus, or a process and its restart";
   }
   return true;

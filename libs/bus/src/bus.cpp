@@ -21,7 +21,8 @@ std::unique_ptr<Bus> Bus::Open(const std::string& url, std::string* error) {
 std::unique_ptr<Bus> Bus::Open(const std::string& url, const BusOptions& options,
                                std::string* error) {
   std::string key_file = options.key_file;
-  if (key_file.empty() && !options.ignore_environment) {
+  // An in-process memq bus (tests, replay) is never keyed from the environment.
+  if (key_file.empty() && !options.ignore_environment && url.rfind("memq://", 0) != 0) {
     if (const char* env = std::getenv(kBusKeyFileEnv); env != nullptr) key_file = env;
   }
   std::optional<BusKey> key;

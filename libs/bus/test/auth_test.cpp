@@ -35,8 +35,8 @@ std::vector<uint8_t> Sealed(BusAuth& auth, const char* channel, const robot_stat
   std::vector<uint8_t> bytes = Encode(m);
   std::unique_ptr<Mac> mac = auth.keyed() ? std::make_unique<Mac>(*auth.key()) : nullptr;
   std::string why;
-  const std::size_t size =
-      Seal(auth, mac.get(), channel, bytes.data(), static_cast<std::size_t>(m.getEncodedSize()), &why);
+  const std::size_t size = Seal(auth, mac.get(), channel, bytes.data(),
+                                static_cast<std::size_t>(m.getEncodedSize()), &why);
   EXPECT_GT(size, 0u) << why;
   bytes.resize(size);
   return bytes;

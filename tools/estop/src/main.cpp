@@ -20,12 +20,14 @@ namespace {
 
 constexpr char kUsage[] =
     R"(usage: quadsag_estop [--reset] [--reason TEXT] [--driver-name NAME] [--timeout S]
-                     [--lcm-url URL]
+                     [--lcm-url URL] [--key FILE]
 
 Without --reset: sends ESTOP ENGAGE (three times, 10 ms apart) and waits up to --timeout s
 (default 1) for the driver (--driver-name, default sim) to repeat it, which says it latched:
 the robot is in joint damping until a reset. With --reset: sends RESET every 100 ms until the
 driver answers RELEASED; the processes then start over (a fresh search, a stand).
+On an authenticated bus (--key, default $QUADSAG_BUS_KEY_FILE) the RESET is signed; an unsigned
+one is refused, while an ENGAGE is obeyed signed or not.
 Exit status: 0 confirmed by the driver, 3 sent but no driver answered within the timeout,
 2 bad usage or no bus.
 )";
@@ -43,7 +45,7 @@ int main(int argc, char** argv) {
   namespace bus = quadsag::bus;
   using quadsag::estop_t;
   bool reset = false;
-  std::string reason, url, driver = "sim";
+  std::string reason, url, driver = "sim", key_file;
   double timeout_s = 1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -55,7 +57,8 @@ int main(int argc, char** argv) {
       reset = true;
       continue;
     }
-    if (a != "--reason" && a != "--lcm-url" && a != "--driver-name" && a != "--timeout")
+    if (a != "--reason" && a != "--lcm-url" && a != "--driver-name" && a != "--timeout" &&
+        a != "--key")
       return Usage("unknown argument '" + a + "'");
     if (i + 1 >= argc) return Usage(a + " needs a value");
     const std::string v = argv[++i];
@@ -64,6 +67,8 @@ int main(int argc, char** argv) {
       reason = v;
     } else if (a == "--lcm-url") {
       url = v;
+    } else if (a == "--key") {
+      key_file = v;
     } else if (a == "--driver-name") {
       if (v.empty() || v.size() > 64) return Usage("--driver-name must be 1..64 bytes");
       driver = v;
@@ -75,7 +80,9 @@ int main(int argc, char** argv) {
     }
   }
   std::string error;
-  auto b = bus::Bus::Open(bus::ResolveLcmUrl(url), &error);
+  bus::BusOptions options;
+  options.key_file = key_file;
+  auto b = bus::Bus::Open(bus::ResolveLcmUrl(url), options, &error);
   if (!b) {
     std::fprintf(stderr, "quadsag_estop: %s\n", error.c_str());
     return 2;

@@ -1,6 +1,7 @@
 #include "quadsag/launcher/launcher.hpp"
 
 #include <dirent.h>
+#include <limits.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -19,9 +20,11 @@
 #include <ctime>
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <vector>
 
+#include "quadsag/bus/auth.hpp"
 #include "quadsag/bus/bus.hpp"
 #include "quadsag/bus/wire.hpp"
 #include "quadsag/heartbeat_t.hpp"
@@ -157,6 +160,8 @@ class Runner {
   const Graph& graph_;
   LaunchOptions options_;
   lcm::LCM lcm_;
+  std::optional<bus::ChannelGuard> heartbeat_guard_;  // checks trailers (and MACs when keyed)
+  int64_t heartbeats_refused_ = 0;
   std::vector<Proc> procs_;  // the graph's, in file order, then the logger if recording
   std::vector<int> order_;   // start order (indices into procs_)
   std::map<std::string, int> index_;
@@ -205,6 +210,10 @@ std::vector<std::string> Runner::ChildEnv(const Proc& p) const {
   env["LCM_DEFAULT_URL"] = options_.lcm_url;
   env["QUADSAG_PROCESS_NAME"] = p.spec.name;
   env["QUADSAG_RUN_DIR"] = options_.run_dir;
+  if (options_.bus_key_file.empty())
+    env.erase(bus::kBusKeyFileEnv);
+  else
+    env[bus::kBusKeyFileEnv] = options_.bus_key_file;
   for (const auto& [k, v] : p.spec.env) env[k] = v;
   std::vector<std::string> out;
   for (const auto& [k, v] : env) out.push_back(k + "=" + v);
@@ -227,6 +236,18 @@ bool Runner::Setup() {
     Log("cannot open the LCM bus at '" + options_.lcm_url + "'");
     return false;
   }
+  std::optional<bus::BusKey> key;
+  if (!options_.bus_key_file.empty()) {
+    bus::BusKey k{};
+    std::string why;
+    if (!bus::LoadBusKey(options_.bus_key_file, &k, &why)) {
+      Log("authenticated bus: " + why);
+      return false;
+    }
+    key = k;
+    Log("authenticated bus: every process signs with " + options_.bus_key_file);
+  }
+  heartbeat_guard_.emplace("HEARTBEAT", key);
   lcm_subscribe(lcm_.getUnderlyingLCM(), "HEARTBEAT", &Runner::OnHeartbeatData, this);
 
   const char* path = std::getenv("PATH");
@@ -402,11 +423,23 @@ void Runner::MarkReady(int i, const std::string& via) {
 }
 
 void Runner::OnHeartbeatData(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+  auto* runner = static_cast<Runner*>(self);
+  // On a keyed bus a forged heartbeat could keep a hung process from being restarted.
+  std::size_t size = 0;
+  std::string why;
+  if (runner->heartbeat_guard_->Check(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size,
+                                      bus::WallClockUs(), &size, &why) !=
+      bus::ChannelGuard::Verdict::kAccept) {
+    // Said once, then every 1000th: a flood of forgeries must not flood the output.
+    if (runner->heartbeats_refused_++ % 1000 == 0)
+      runner->Log("refused heartbeat " + std::to_string(runner->heartbeats_refused_) + ": " + why);
+    return;
+  }
   heartbeat_t msg;
   // Schema-checked and guarded (quadsag/bus/wire.hpp): a malformed heartbeat is skipped, never
   // an exception or a huge allocation in the launcher.
-  if (!bus::SafeDecode(rbuf->data, rbuf->data_size, &msg, nullptr)) return;
-  static_cast<Runner*>(self)->OnHeartbeat(msg);
+  if (!bus::SafeDecode(rbuf->data, size, &msg, nullptr)) return;
+  runner->OnHeartbeat(msg);
 }
 
 void Runner::OnHeartbeat(const heartbeat_t& msg) {
@@ -790,6 +823,37 @@ std::string ResolveLcmUrl(const std::string& flag, const char* env, const std::s
   if (env && *env) return env;
   if (!graph.empty()) return graph;
   return kDefaultUrl;
+}
+
+bool ResolveBusKeyFile(const std::string& flag, const char* env, const std::string& graph,
+                       std::string* resolved, std::string* error) {
+  std::string path = !flag.empty() ? flag : (env != nullptr && *env != '\0') ? env : graph;
+  resolved->clear();
+  if (path.empty()) return true;
+  if (path.rfind("~/", 0) == 0) {
+    const char* home = std::getenv("HOME");
+    if (home == nullptr || *home == '\0') {
+      *error = "bus key file '" + path + "': HOME is not set to expand '~'";
+      return false;
+    }
+    path = std::string(home) + path.substr(1);
+  }
+  char real[PATH_MAX];
+  if (realpath(path.c_str(), real) == nullptr) {
+    *error = "bus key file '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  char cwd[PATH_MAX];
+  if (getcwd(cwd, sizeof cwd) != nullptr && access((std::string(cwd) + "/.git").c_str(), F_OK) == 0 &&
+      std::string(real).rfind(std::string(cwd) + "/", 0) == 0) {
+    *error = "bus key file '" + std::string(real) +
+             "' is inside the git checkout " + cwd + ": keep keys outside the repository";
+    return false;
+  }
+  bus::BusKey key{};
+  if (!bus::LoadBusKey(real, &key, error)) return false;
+  *resolved = real;
+  return true;
 }
 
 std::string WithTtlZero(const std::string& url) {

@@ -430,6 +430,11 @@ std::string DescribeDrops(const std::vector<Injection>& injections,
       per += (per.empty() ? "" : ", ") + process + " " +
              std::to_string(std::max<int64_t>(0, decode)) + " decode errors + " +
              std::to_string(std::max<int64_t>(0, rejected)) + " rejected";
+      // On an authenticated bus the forgeries stop before decoding.
+      const int64_t unauthenticated = get("unauthenticated"), replayed = get("replayed");
+      if (unauthenticated > 0 || replayed > 0)
+        per += " + " + std::to_string(std::max<int64_t>(0, unauthenticated)) +
+               " unauthenticated + " + std::to_string(std::max<int64_t>(0, replayed)) + " replayed";
     }
     out +=
         (out.empty() ? "" : "; ") + channel + ": " + (per.empty() ? "no receiver reports it" : per);

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include <fstream>
 #include <lcm/lcm-cpp.hpp>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -30,6 +32,9 @@
 #include "benchmark_batch.hpp"
 #include "inject.hpp"
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/bus/auth.hpp"
+#include "quadsag/bus/bus.hpp"
+#include "quadsag/bus/channels.hpp"
 #include "quadsag/bus/wire.hpp"
 #include "quadsag/heartbeat_t.hpp"
 #include "quadsag/launcher/graph.hpp"
@@ -48,7 +53,7 @@ namespace {
 constexpr char kUsage[] = R"(usage:
   quadsag_run run SCENARIO.yaml [--seed N] [--realtime] [--log DIR] [--video] [--graph FILE]
                   [--lcm-url URL] [--wall-timeout S] [--progress] [--verbose] [--no-isolate]
-                  [--inject SPEC]...
+                  [--inject SPEC]... [--key FILE]
   quadsag_run batch FILE[@SEED]... [--jobs N] [--seeds N] [--out DIR] [--csv FILE] [--realtime]
                   [--wall-timeout S]
   quadsag_run batch --benchmark FILE --count N [--seed S] [--jobs J] [--out DIR]
@@ -79,6 +84,9 @@ stops the graph with SIGINT and prints one JSON line:
                    +1000, from the sim time), estop:T[+D] (ESTOP ENGAGE at T; RESET D s
                    of sim time later); the JSON line gets "injected", "restarts",
                    "restart_count" and "stalls"
+  --key FILE       an authenticated bus (default: $QUADSAG_BUS_KEY_FILE, else the graph's
+                   bus_key_file): the graph's processes sign and check with the key; the
+                   injected faults do not have it (an E-stop's RESET is signed: the operator's)
 Exit status: 0 grasped, 1 any other result, 2 bad usage or scenario file.
 
 batch: runs each FILE (FILE@SEED for one seed; --seeds N runs a randomised scenario with seeds
@@ -171,6 +179,7 @@ struct RunOptions {
   bool progress = false;  // a line per phase on stderr while it runs (sag demo)
   bool isolate = true;
   std::vector<std::string> inject;  // --inject SPEC, as given
+  std::string key_file;             // --key FILE
 };
 
 RunOptions ParseRun(const std::vector<std::string>& args) {
@@ -205,6 +214,8 @@ RunOptions ParseRun(const std::vector<std::string>& args) {
       o.isolate = false;
     else if (a == "--inject")
       o.inject.push_back(value());
+    else if (a == "--key")
+      o.key_file = value();
     else if (!a.empty() && a[0] == '-')
       throw UsageError("unknown flag '" + a + "'");
     else if (o.scenario_file.empty())
@@ -311,6 +322,9 @@ struct Listener {
   // Counters of the graph's own processes (a forged heartbeat may name any process).
   const std::vector<std::string>* processes = nullptr;
   ProcessCounters* counters = nullptr;
+  // Trailer checks per channel; on a keyed bus a forged SIM_TRUTH or BT_STATUS cannot make a
+  // failed run look grasped.
+  std::map<std::string, bus::ChannelGuard>* guards = nullptr;
 
   void OnTruth(const lcm::ReceiveBuffer*, const std::string&, const sim_truth_t* m) {
     const double t = 1e-6 * static_cast<double>(m->utime);
@@ -366,8 +380,17 @@ struct Listener {
 template <class Msg,
           void (Listener::*kHandler)(const lcm::ReceiveBuffer*, const std::string&, const Msg*)>
 void OnChecked(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Listener* self) {
+  std::size_t size = rbuf->data_size;
+  if (self->guards != nullptr) {
+    const auto it = self->guards->find(channel);
+    if (it == self->guards->end() ||
+        it->second.Check(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size,
+                         bus::WallClockUs(), &size,
+                         nullptr) != bus::ChannelGuard::Verdict::kAccept)
+      return;
+  }
   Msg msg;
-  if (!quadsag::bus::SafeDecode(rbuf->data, rbuf->data_size, &msg, nullptr)) return;
+  if (!quadsag::bus::SafeDecode(rbuf->data, size, &msg, nullptr)) return;
   (self->*kHandler)(rbuf, channel, &msg);
 }
 
@@ -431,6 +454,23 @@ int Run(const RunOptions& opt) {
     std::fprintf(stderr, "quadsag_run: %s\n", error.c_str());
     return emit(2);
   }
+  // The launcher resolves the key the same way; the runner needs it to check what it judges by.
+  std::string key_file;
+  if (!launcher::ResolveBusKeyFile(opt.key_file, std::getenv(bus::kBusKeyFileEnv),
+                                   graph.bus_key_file, &key_file, &error)) {
+    rec.reason = "authenticated bus: " + error;
+    std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
+    return emit(2);
+  }
+  std::optional<bus::BusKey> key;
+  if (!key_file.empty()) {
+    bus::BusKey k{};
+    bus::LoadBusKey(key_file, &k, &error);  // checked by ResolveBusKeyFile
+    key = k;
+  }
+  // The operator's E-stop RESET is signed on a keyed bus; nothing else the injector sends is.
+  bus::BusAuth operator_auth(bus::MakeSourceId("sag run"), key);
+  std::unique_ptr<bus::Mac> operator_mac = key ? std::make_unique<bus::Mac>(*key) : nullptr;
   {
     std::vector<std::string> process_names;
     for (const auto& p : graph.processes) process_names.push_back(p.name);
@@ -445,10 +485,18 @@ int Run(const RunOptions& opt) {
       injections.push_back(inj);
     }
     // garbage, forge and clock send on the run's own bus, opened below.
-    injector.emplace(std::move(injections), [&inject_bus](const std::string& channel,
-                                                          const std::vector<uint8_t>& bytes) {
-      if (inject_bus != nullptr)
-        inject_bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    injector.emplace(std::move(injections), [&](const std::string& channel,
+                                                const std::vector<uint8_t>& bytes) {
+      if (inject_bus == nullptr) return;
+      if (channel == bus::channels::kEstop && operator_mac != nullptr) {
+        std::vector<uint8_t> signed_bytes(bytes.size() + bus::kSignedTrailerBytes);
+        std::copy(bytes.begin(), bytes.end(), signed_bytes.begin());
+        const std::size_t n = bus::Seal(operator_auth, operator_mac.get(), channel,
+                                        signed_bytes.data(), bytes.size(), nullptr);
+        if (n > 0) inject_bus->publish(channel, signed_bytes.data(), static_cast<unsigned>(n));
+        return;
+      }
+      inject_bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
     });
   }
 
@@ -540,6 +588,12 @@ int Run(const RunOptions& opt) {
   RunMonitor monitor(mc);
   Listener listener;
   listener.monitor = &monitor;
+  std::map<std::string, bus::ChannelGuard> guards;
+  if (key) {
+    for (const char* ch : {"SIM_TRUTH", "BT_STATUS", "SAG_COMMAND", "HEARTBEAT", "ESTOP"})
+      guards.emplace(ch, bus::ChannelGuard(ch, key));
+    listener.guards = &guards;
+  }
   std::vector<std::string> graph_processes;
   for (const auto& p : graph.processes) graph_processes.push_back(p.name);
   if (injector->any()) {  // the receivers' drop counters go into the JSON line
@@ -566,6 +620,10 @@ int Run(const RunOptions& opt) {
   const std::string launcher_exe = SelfDir() + "/quadsag_launch";
   std::vector<std::string> largs = {
       launcher_exe, run_dir + "/graph.yaml", "--record", "--run-dir", run_dir, "--lcm-url", url};
+  if (!key_file.empty()) {
+    largs.push_back("--key");
+    largs.push_back(key_file);
+  }
   const pid_t launcher_pid = fork();
   if (launcher_pid < 0) {
     rec.reason = std::string("fork: ") + std::strerror(errno);

@@ -106,6 +106,11 @@ TEST(Inject, DescribesWhatTheReceiversDropped) {
             "DETECTIONS: grasp_generator 0 decode errors + 4 rejected, supervisor 120 decode "
             "errors + 31 rejected");
   EXPECT_EQ(DescribeDrops({kill}, counters), "");
+  // A keyed bus: the forgeries are dropped before decoding, and said so.
+  counters["supervisor"]["DETECTIONS.unauthenticated"] = 500;
+  EXPECT_EQ(DescribeDrops({garbage}, counters),
+            "DETECTIONS: grasp_generator 0 decode errors + 4 rejected, supervisor 120 decode "
+            "errors + 31 rejected + 500 unauthenticated + 0 replayed");
   const std::string line = AddFaultFields("{\"a\":1}", {}, {}, {}, "X: y");
   EXPECT_NE(line.find(",\"drops\":\"X: y\"}"), std::string::npos) << line;
 }

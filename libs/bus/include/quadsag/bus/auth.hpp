@@ -70,7 +70,9 @@ class BusAuth {
   bool keyed() const { return key_.has_value(); }
   uint32_t source() const { return source_; }
   const std::optional<BusKey>& key() const { return key_; }
-  std::size_t trailer_bytes() const { return keyed() ? kSignedTrailerBytes : kUnsignedTrailerBytes; }
+  std::size_t trailer_bytes() const {
+    return keyed() ? kSignedTrailerBytes : kUnsignedTrailerBytes;
+  }
   // The next sequence number: strictly increasing, and the wall clock in microseconds whenever
   // the clock is ahead of the last one (so a restarted sender continues above its old numbers).
   uint64_t NextSequence();

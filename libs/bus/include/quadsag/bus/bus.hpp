@@ -26,7 +26,8 @@ std::string ResolveLcmUrl(const std::string& explicit_url = "", const std::strin
 inline constexpr const char* kBusKeyFileEnv = "QUADSAG_BUS_KEY_FILE";
 
 struct BusOptions {
-  // Key file of an authenticated bus; empty: the one kBusKeyFileEnv names, if any.
+  // Key file of an authenticated bus; empty: the one kBusKeyFileEnv names, if any (never for a
+  // memq:// bus: in-process tests and replays stay open unless given a key here).
   std::string key_file;
   // Ignore kBusKeyFileEnv: an open bus unless key_file is set (tests, and the fault injector,
   // which must not sign what it forges).

@@ -76,6 +76,9 @@ struct ProcessSpec {
 struct Graph {
   std::string name;
   std::string lcm_url;  // empty: not given
+  // The key of an authenticated bus (quadsag/bus/auth.hpp): a file outside the repository,
+  // `~/` allowed; empty: an open bus. `--key` and $QUADSAG_BUS_KEY_FILE take precedence.
+  std::string bus_key_file;
   double shutdown_grace_s = 5.0;
   std::vector<ProcessSpec> processes;
 
@@ -83,6 +86,7 @@ struct Graph {
   void Serialize(A* a) {
     a->Visit("name", &name);
     a->VisitOptional("lcm_url", &lcm_url);
+    a->VisitOptional("bus_key_file", &bus_key_file);
     a->VisitOptional("shutdown_grace_s", &shutdown_grace_s, config::Bounds{0.0, 600.0});
     a->Visit("processes", &processes);
   }

@@ -14,6 +14,8 @@ struct LaunchOptions {
   std::string run_dir;  // created if missing
   std::string lcm_url;  // resolved: flag, else environment, else graph, else default
   std::string host;     // empty: every process is local
+  // Resolved (ResolveBusKeyFile): the key every process signs and checks with; empty: open bus.
+  std::string bus_key_file;
   bool record = false;  // lcm-logger into <run_dir>/bus.lcmlog
   std::optional<double> duration_s;
   std::string self_dir;  // prepended to the children's PATH so sibling tools are found
@@ -32,6 +34,13 @@ int RunGraph(const Graph& graph, const LaunchOptions& options);
 // The URL everything should use: flag, else LCM_DEFAULT_URL, else the graph's, else the
 // project default (udpm, ttl=0).
 std::string ResolveLcmUrl(const std::string& flag, const char* env, const std::string& graph);
+
+// The key file of the graph's bus: --key, else $QUADSAG_BUS_KEY_FILE, else the graph's
+// bus_key_file; `~/` expanded, made absolute, and loaded once so that a bad key fails here with
+// its reason (false, *error) rather than in every process. A key inside the git checkout the
+// launcher runs from is refused: it must never be committed. Empty everywhere: an open bus.
+bool ResolveBusKeyFile(const std::string& flag, const char* env, const std::string& graph,
+                       std::string* resolved, std::string* error);
 
 // Forces ttl=0 on a udpm:// URL (other providers are returned unchanged).
 std::string WithTtlZero(const std::string& url);
