@@ -26,3 +26,5 @@ quadsag_add_test(bus_test
 # Needs a multicast-capable loopback: run it inside a private network namespace, e.g.
 #   tools/sag bench bus   (see README)
 quadsag_add_benchmark(bus_benchmark SOURCES benchmark/bus_benchmark.cpp DEPS quadsag::bus)
+# The trailer and the authenticated bus per message (no network needed).
+quadsag_add_benchmark(auth_benchmark SOURCES benchmark/auth_benchmark.cpp DEPS quadsag::bus)
