@@ -11,8 +11,15 @@ target_include_directories(quadsag_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadsag_batch PUBLIC quadsag_run_support quadsag::scenario
                       PRIVATE quadsag_viz_lib quadsag_warnings)
 
+# The soak (`run soak`, tools/sag soak): missions back to back in real time, memory and counters.
+add_library(quadsag_soak STATIC src/soak.cpp)
+target_include_directories(quadsag_soak PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(quadsag_soak PUBLIC quadsag_run_support PRIVATE quadsag::launcher
+                      quadsag::scenario quadsag::bus PkgConfig::LCM quadsag_warnings)
+quadsag_add_test(run_soak_test SOURCES test/soak_test.cpp DEPS quadsag_soak LABELS unit)
+
 quadsag_add_executable(quadsag_run SOURCES src/main.cpp
-  DEPS quadsag_batch quadsag_run_support quadsag::launcher quadsag::scenario quadsag::lcmtypes
+  DEPS quadsag_batch quadsag_soak quadsag_run_support quadsag::launcher quadsag::scenario quadsag::lcmtypes
        quadsag::bus PkgConfig::LCM)
 target_compile_definitions(quadsag_run PRIVATE QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Beside quadsag_launch: a run starts the launcher from its own folder.

@@ -44,6 +44,7 @@
 #include "quadsag/sim_truth_t.hpp"
 #include "run_monitor.hpp"
 #include "run_support.hpp"
+#include "soak.hpp"
 
 namespace fs = std::filesystem;
 
@@ -96,6 +97,9 @@ rate, the median time of each phase and the results by count; the runs as CSV in
 its scenario's expected result (mission.expect, default grasped), else 1.
 
 batch --benchmark / --merge: a benchmark batch and its report; see `quadsag_run batch --help`.
+
+soak: the graph in real time for N minutes, missions back to back, each process' memory and
+error counters over time; see `quadsag_run soak --help`.
 )";
 
 std::atomic<bool> g_interrupted{false};
@@ -921,7 +925,7 @@ int main(int argc, char** argv) {
     const std::string cmd = args[0];
     args.erase(args.begin());
     for (const auto& a : args)
-      if (a == "-h" || a == "--help") {
+      if ((a == "-h" || a == "--help") && cmd != "soak") {
         std::fputs(kUsage, stdout);
         if (cmd == "batch") std::fputs(kBenchmarkUsage, stdout);
         return 0;
@@ -933,7 +937,8 @@ int main(int argc, char** argv) {
       return BenchmarkBatchMain(args, {SelfDir(), RepoRoot(), line});
     }
     if (cmd == "batch") return Batch(ParseBatch(args));
-    throw UsageError("unknown command '" + cmd + "' (run or batch)");
+    if (cmd == "soak") return SoakMain(args, {SelfDir(), RepoRoot()});
+    throw UsageError("unknown command '" + cmd + "' (run, batch or soak)");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "quadsag_run: %s\n\n%s", e.what(), kUsage);
     return 2;
