@@ -345,6 +345,7 @@ void ChannelGuard::Note(uint32_t id, uint64_t sequence, int64_t now_us) {
   }
   slot->last_sequence = std::max(slot->last_sequence, sequence);
   slot->last_seen_us = now_us;
+  last_seen_us_ = now_us;
   int active = 0;
   for (int i = 0; i < source_count_; ++i)
     if (now_us - sources_[static_cast<std::size_t>(i)].last_seen_us <= kActiveUs) ++active;
@@ -361,9 +362,15 @@ bool ChannelGuard::TakeSecondPublisher(std::string* why) {
   if (why != nullptr) {
     *why = channel_ + ": " + std::to_string(active_) + " publishers within " +
            std::to_string(kActiveUs / 1000) + " ms (sources";
-    for (int i = 0; i < source_count_; ++i)
-      *why += " " + Hex32(sources_[static_cast<std::size_t>(i)].id);
-    *why += "): a second sender on the bus, or a process and its restart";
+    // Only the senders heard lately; in hex and as the heartbeats' bus.source_id counter says it.
+    for (int i = 0; i < source_count_; ++i) {
+      const Source& s = sources_[static_cast<std::size_t>(i)];
+      if (last_seen_us_ - s.last_seen_us > kActiveUs) continue;
+      *why += " " + Hex32(s.id) + "=" + std::to_string(s.id);
+    }
+    *why +=
+        "): a second sender on the bus, or a process and its restart (each heartbeat's "
+        "bus.source_id says whose)";
   }
   return true;
 }

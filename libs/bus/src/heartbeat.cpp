@@ -29,6 +29,8 @@ HeartbeatPublisher::HeartbeatPublisher(Bus& bus, std::string process, double rat
   msg_.host = HostName();
   msg_.pid = static_cast<int32_t>(getpid());
   msg_.state = heartbeat_t::STARTING;
+  source_id_ = bus.auth().source();
+  TrackCounter("bus.source_id", &source_id_);
 }
 
 void HeartbeatPublisher::Track(const CountedChannel& channel) {

@@ -320,6 +320,26 @@ TEST_F(KeyedBus, AnUnsignedEngageStopsTheRobotButAnUnsignedResetDoesNot) {
   EXPECT_EQ(sub.latest().command, int8_t{estop_t::RESET});
 }
 
+TEST(OpenBus, ASubscriberCountsTheSendersOnItsChannel) {
+  auto bus = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus, nullptr);
+  EXPECT_FALSE(bus->auth().keyed());
+  Subscriber<robot_state_t> sub(*bus, channels::kRobotState);
+  Publisher<robot_state_t> pub(*bus, channels::kRobotState);
+  robot_state_t m = samples::RobotState();
+  ASSERT_TRUE(pub.Publish(m));
+  bus->HandleAvailable();
+  EXPECT_EQ(sub.counters().publishers, 1u);
+  // A second process (its own source id) on the same channel: both are taken, and counted.
+  BusAuth other(bus->auth().source() + 1, std::nullopt);
+  m.utime += 1000;
+  const auto d = Sealed(other, channels::kRobotState, m);
+  bus->lcm().publish(channels::kRobotState, d.data(), static_cast<unsigned>(d.size()));
+  bus->HandleAvailable();
+  EXPECT_EQ(sub.counters().messages, 2u) << sub.last_error();
+  EXPECT_EQ(sub.counters().publishers, 2u);
+}
+
 TEST(BusOptions, AKeyFileThatCannotBeLoadedFailsTheOpenWithItsReason) {
   BusOptions options;
   options.key_file = TempPath("nonexistent_key");

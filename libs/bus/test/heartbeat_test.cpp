@@ -46,17 +46,20 @@ TEST(Heartbeat, CarriesStateLoopStatisticsAndDropCounters) {
   EXPECT_EQ(m.ticks, 2);
   EXPECT_DOUBLE_EQ(m.period_mean_us, 4000);
   EXPECT_DOUBLE_EQ(m.compute_max_us, 30);
-  ASSERT_EQ(m.num_counters, 8);
-  EXPECT_EQ(m.counter_names[1], "ROBOT_STATE.rejected");
-  EXPECT_EQ(m.counter_values[1], 1);
+  ASSERT_EQ(m.num_counters, 9);
+  // First, the process's sender id (what a second-publisher warning names).
+  EXPECT_EQ(m.counter_names[0], "bus.source_id");
+  EXPECT_EQ(m.counter_values[0], int64_t{bus->auth().source()});
+  EXPECT_EQ(m.counter_names[2], "ROBOT_STATE.rejected");
+  EXPECT_EQ(m.counter_values[2], 1);
   // The authenticated bus's drops and the number of senders heard (none: the test's raw
   // datagram has no trailer, so no sender id).
-  EXPECT_EQ(m.counter_names[4], "ROBOT_STATE.unauthenticated");
-  EXPECT_EQ(m.counter_names[5], "ROBOT_STATE.replayed");
-  EXPECT_EQ(m.counter_names[6], "ROBOT_STATE.publishers");
-  EXPECT_EQ(m.counter_values[6], 0);
-  EXPECT_EQ(m.counter_names[7], "lockstep_timeouts");
-  EXPECT_EQ(m.counter_values[7], 7);
+  EXPECT_EQ(m.counter_names[5], "ROBOT_STATE.unauthenticated");
+  EXPECT_EQ(m.counter_names[6], "ROBOT_STATE.replayed");
+  EXPECT_EQ(m.counter_names[7], "ROBOT_STATE.publishers");
+  EXPECT_EQ(m.counter_values[7], 0);
+  EXPECT_EQ(m.counter_names[8], "lockstep_timeouts");
+  EXPECT_EQ(m.counter_values[8], 7);
   EXPECT_TRUE(hb.Update(2, /*force=*/true));
 }
 

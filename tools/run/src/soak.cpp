@@ -98,11 +98,12 @@ std::vector<SoakVerdict> JudgeSoak(const std::vector<SoakSample>& samples, doubl
 namespace {
 
 std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
+void OnSignal(int) {
+  g_stop = true;
+}
 
 double MonoNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 int64_t RssKb(int pid) {
@@ -126,7 +127,8 @@ struct SoakOptions {
   std::map<std::string, int64_t> allow = {{"ROBOT_STATE.rejected", 2}, {"CAMERA.rejected", 2}};
 };
 
-constexpr char kSoakUsage[] = R"(usage: quadsag_run soak [--minutes M] [--scenario FILE] [--graph FILE]
+constexpr char kSoakUsage[] =
+    R"(usage: quadsag_run soak [--minutes M] [--scenario FILE] [--graph FILE]
                         [--out DIR] [--sample-s S] [--max-growth F] [--allow NAME=N]...
                         [--key FILE]
 
@@ -162,13 +164,20 @@ SoakOptions ParseSoak(const std::vector<std::string>& args) {
                                     std::to_string(hi) + "], got '" + v + "'");
       return x;
     };
-    if (a == "--minutes") o.minutes = number(0.1, 24 * 60);
-    else if (a == "--scenario") o.scenario = value();
-    else if (a == "--graph") o.graph = value();
-    else if (a == "--out") o.out = value();
-    else if (a == "--key") o.key_file = value();
-    else if (a == "--sample-s") o.sample_s = number(1, 600);
-    else if (a == "--max-growth") o.max_growth = number(0, 10);
+    if (a == "--minutes")
+      o.minutes = number(0.1, 24 * 60);
+    else if (a == "--scenario")
+      o.scenario = value();
+    else if (a == "--graph")
+      o.graph = value();
+    else if (a == "--out")
+      o.out = value();
+    else if (a == "--key")
+      o.key_file = value();
+    else if (a == "--sample-s")
+      o.sample_s = number(1, 600);
+    else if (a == "--max-growth")
+      o.max_growth = number(0, 10);
     else if (a == "--allow") {
       const std::string v = value();
       const auto eq = v.find('=');
@@ -201,10 +210,9 @@ struct Ears {
     std::size_t size = rbuf->data_size;
     if (guards != nullptr) {
       const auto it = guards->find(channel);
-      if (it == guards->end() ||
-          it->second.Check(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size,
-                           bus::WallClockUs(), &size,
-                           nullptr) != bus::ChannelGuard::Verdict::kAccept)
+      if (it == guards->end() || it->second.Check(static_cast<const uint8_t*>(rbuf->data),
+                                                  rbuf->data_size, bus::WallClockUs(), &size,
+                                                  nullptr) != bus::ChannelGuard::Verdict::kAccept)
         return false;
     }
     return bus::SafeDecode(rbuf->data, size, msg, nullptr);
@@ -238,9 +246,9 @@ void OnEstop(Ears* e, const estop_t& m) {
 void OnHeartbeat(Ears* e, const heartbeat_t& m) {
   e->pid[m.process] = m.pid;
   auto& values = e->counters[m.process];
-  const std::size_t n = std::min<std::size_t>(
-      static_cast<std::size_t>(std::max(0, m.num_counters)),
-      std::min(m.counter_names.size(), m.counter_values.size()));
+  const std::size_t n =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(0, m.num_counters)),
+                            std::min(m.counter_names.size(), m.counter_values.size()));
   for (std::size_t i = 0; i < n; ++i)
     if (IsErrorCounter(m.counter_names[i])) values[m.counter_names[i]] = m.counter_values[i];
   if (m.overruns > 0) values["loop.overruns"] = m.overruns;
@@ -327,7 +335,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   std::ofstream(out + "/graph.yaml") << graph_text;
 
   switch (launcher::EnterPrivateNetwork(&error)) {
-    case launcher::Isolation::kIsolated: break;
+    case launcher::Isolation::kIsolated:
+      break;
     case launcher::Isolation::kUnavailable:
       std::fprintf(stderr, "quadsag_run soak: no network namespace (%s); loopback, ttl=0\n",
                    error.c_str());
@@ -352,8 +361,7 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
     ears.guards = &guards;
   }
   lcm.subscribeFunction("SIM_TRUTH", &OnMessage<sim_truth_t, &OnTruth>, &ears);
-  lcm.subscribeFunction("BT_STATUS", &OnMessage<bt_status_t, &OnBt>, &ears)
-      ->setQueueCapacity(1000);
+  lcm.subscribeFunction("BT_STATUS", &OnMessage<bt_status_t, &OnBt>, &ears)->setQueueCapacity(1000);
   lcm.subscribeFunction("SAG_COMMAND", &OnMessage<sag_command_t, &OnSag>, &ears)
       ->setQueueCapacity(200);
   lcm.subscribeFunction("HEARTBEAT", &OnMessage<heartbeat_t, &OnHeartbeat>, &ears)
@@ -382,8 +390,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   sa.sa_handler = OnSignal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  std::vector<std::string> largs = {ctx.self_dir + "/quadsag_launch", out + "/graph.yaml",
-                                    "--run-dir", out, "--lcm-url", url};
+  std::vector<std::string> largs = {
+      ctx.self_dir + "/quadsag_launch", out + "/graph.yaml", "--run-dir", out, "--lcm-url", url};
   if (!key_file.empty()) {
     largs.push_back("--key");
     largs.push_back(key_file);
@@ -457,8 +465,10 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
     }
     switch (phase) {
       case Phase::kStarting:
-        if (ears.last_sim_time >= 0) start_mission(now);
-        else if (now > 90) failure = "no SIM_TRUTH 90 s after the start";
+        if (ears.last_sim_time >= 0)
+          start_mission(now);
+        else if (now > 90)
+          failure = "no SIM_TRUTH 90 s after the start";
         break;
       case Phase::kMission:
         if (ears.monitor->finished()) {
@@ -524,8 +534,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
         s.errors = ears.counters[name];
         int64_t total = 0;
         for (const auto& [k, v] : s.errors) total += v;
-        csv << Fixed(now, 1) << "," << s.mission << "," << name << "," << s.pid << ","
-            << s.rss_kb << "," << total << "\n";
+        csv << Fixed(now, 1) << "," << s.mission << "," << name << "," << s.pid << "," << s.rss_kb
+            << "," << total << "\n";
         samples.push_back(std::move(s));
       }
       csv.flush();
@@ -549,8 +559,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   const std::vector<SoakVerdict> verdicts = JudgeSoak(samples, warmup, opt.max_growth, opt.allow);
   std::ostringstream md;
   const double ran_min = (MonoNow() - t0) / 60.0;
-  md << "# Soak: " << Fixed(ran_min, 1) << " min of " << graph_file << ", missions of "
-     << sc.name << "\n\n";
+  md << "# Soak: " << Fixed(ran_min, 1) << " min of " << graph_file << ", missions of " << sc.name
+     << "\n\n";
   int as_expected = result_counts[expected];
   md << "Missions finished: " << results.size() << " (" << as_expected << " " << expected;
   for (const auto& [r, n] : result_counts)
@@ -560,8 +570,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
      << " s) to the end; error counters that grew after it:\n\n";
   md << "| process | RSS start MB | RSS end MB | RSS max MB | growth | restarted | counters grown "
         "| ok |\n|---|---|---|---|---|---|---|---|\n";
-  bool all_ok = failure.empty() && !results.empty() &&
-                as_expected == static_cast<int>(results.size());
+  bool all_ok =
+      failure.empty() && !results.empty() && as_expected == static_cast<int>(results.size());
   for (const auto& v : verdicts) {
     std::string grown;
     for (const auto& g : v.grown) grown += (grown.empty() ? "" : ", ") + g;
@@ -576,8 +586,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
        << ").\n";
     all_ok = false;
   }
-  md << "\nSamples every " << Fixed(opt.sample_s, 0) << " s: " << out << "/soak.csv. Verdict: "
-     << (all_ok ? "PASS" : "FAIL") << "\n";
+  md << "\nSamples every " << Fixed(opt.sample_s, 0) << " s: " << out
+     << "/soak.csv. Verdict: " << (all_ok ? "PASS" : "FAIL") << "\n";
   std::ofstream(out + "/soak.md") << md.str();
   std::fputs(md.str().c_str(), stdout);
   return all_ok ? 0 : 1;

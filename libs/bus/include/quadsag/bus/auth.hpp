@@ -147,6 +147,7 @@ class ChannelGuard {
   std::unique_ptr<Mac> mac_;
   std::array<Source, kMaxSources> sources_{};
   int source_count_ = 0;
+  int64_t last_seen_us_ = 0;  // of the latest datagram with a trailer
   int active_ = 0;
   bool warned_ = false;
   bool warn_pending_ = false;

@@ -49,6 +49,9 @@ class HeartbeatPublisher {
   const LoopStats* loop_ = nullptr;
   std::vector<ChannelEntry> channels_;
   std::vector<std::pair<int, const int64_t*>> counters_;
+  // This process's sender id on the bus (quadsag/bus/auth.hpp), first among the counters as
+  // "bus.source_id": a warning about a second publisher names ids, heartbeats say whose.
+  int64_t source_id_ = 0;
 };
 
 }  // namespace quadsag::bus
