@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <unordered_map>
 
+#include "quadsag/bus/auth.hpp"
 #include "quadsag/config/yaml_reader.hpp"
 #include "quadsag/lcmreflect/decoder.hpp"
 
@@ -50,7 +51,13 @@ class ChannelComparer {
 
   void Pair(const OutputMessage& expected, const OutputMessage& actual) {
     ++report_->compared;
-    if (expected.data == actual.data) {
+    // The LCM messages, not their datagram trailers (sender, sequence, MAC: transport, different
+    // in every run, and absent from logs recorded before them).
+    const std::size_t ne =
+        bus::ParseTrailer(expected.data.data(), expected.data.size()).payload_size;
+    const std::size_t na = bus::ParseTrailer(actual.data.data(), actual.data.size()).payload_size;
+    if (ne == na && std::equal(expected.data.begin(), expected.data.begin() + static_cast<long>(ne),
+                               actual.data.begin())) {
       ++report_->identical;
       // Decode a message of a size not seen yet, so that the table lists its fields.
       if (sizes_seen_.insert(expected.data.size()).second) {
