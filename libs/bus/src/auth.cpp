@@ -375,4 +375,23 @@ bool ChannelGuard::TakeSecondPublisher(std::string* why) {
   return true;
 }
 
+bool RawGate::Pass(const std::string& channel, const void* data, std::size_t size,
+                   std::size_t* payload_size, std::string* why) {
+  auto it = guards_.find(channel);
+  if (it == guards_.end()) it = guards_.emplace(channel, ChannelGuard(channel, key_)).first;
+  if (it->second.Check(static_cast<const uint8_t*>(data), size, WallClockUs(), payload_size, why) ==
+      ChannelGuard::Verdict::kAccept)
+    return true;
+  ++refused_;
+  return false;
+}
+
+std::vector<uint8_t> SealedDatagram(BusAuth& auth, Mac* mac, std::string_view channel,
+                                    const std::vector<uint8_t>& bytes) {
+  std::vector<uint8_t> out(bytes.size() + kSignedTrailerBytes);
+  std::copy(bytes.begin(), bytes.end(), out.begin());
+  out.resize(Seal(auth, mac, channel, out.data(), bytes.size(), nullptr));
+  return out;
+}
+
 }  // namespace quadsag::bus

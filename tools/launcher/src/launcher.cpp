@@ -1,8 +1,8 @@
 #include "quadsag/launcher/launcher.hpp"
 
 #include <dirent.h>
-#include <limits.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -160,8 +160,7 @@ class Runner {
   const Graph& graph_;
   LaunchOptions options_;
   lcm::LCM lcm_;
-  std::optional<bus::ChannelGuard> heartbeat_guard_;  // checks trailers (and MACs when keyed)
-  int64_t heartbeats_refused_ = 0;
+  std::optional<bus::RawGate> heartbeat_gate_;  // checks trailers (and MACs when keyed)
   std::vector<Proc> procs_;  // the graph's, in file order, then the logger if recording
   std::vector<int> order_;   // start order (indices into procs_)
   std::map<std::string, int> index_;
@@ -247,7 +246,7 @@ bool Runner::Setup() {
     key = k;
     Log("authenticated bus: every process signs with " + options_.bus_key_file);
   }
-  heartbeat_guard_.emplace("HEARTBEAT", key);
+  heartbeat_gate_.emplace(key);
   lcm_subscribe(lcm_.getUnderlyingLCM(), "HEARTBEAT", &Runner::OnHeartbeatData, this);
 
   const char* path = std::getenv("PATH");
@@ -427,12 +426,11 @@ void Runner::OnHeartbeatData(const lcm_recv_buf_t* rbuf, const char*, void* self
   // On a keyed bus a forged heartbeat could keep a hung process from being restarted.
   std::size_t size = 0;
   std::string why;
-  if (runner->heartbeat_guard_->Check(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size,
-                                      bus::WallClockUs(), &size, &why) !=
-      bus::ChannelGuard::Verdict::kAccept) {
+  if (!runner->heartbeat_gate_->Pass("HEARTBEAT", rbuf->data, rbuf->data_size, &size, &why)) {
     // Said once, then every 1000th: a flood of forgeries must not flood the output.
-    if (runner->heartbeats_refused_++ % 1000 == 0)
-      runner->Log("refused heartbeat " + std::to_string(runner->heartbeats_refused_) + ": " + why);
+    const int64_t refused = runner->heartbeat_gate_->refused();
+    if (refused % 1000 == 1)
+      runner->Log("refused heartbeat " + std::to_string(refused) + ": " + why);
     return;
   }
   heartbeat_t msg;
@@ -844,10 +842,11 @@ bool ResolveBusKeyFile(const std::string& flag, const char* env, const std::stri
     return false;
   }
   char cwd[PATH_MAX];
-  if (getcwd(cwd, sizeof cwd) != nullptr && access((std::string(cwd) + "/.git").c_str(), F_OK) == 0 &&
+  if (getcwd(cwd, sizeof cwd) != nullptr &&
+      access((std::string(cwd) + "/.git").c_str(), F_OK) == 0 &&
       std::string(real).rfind(std::string(cwd) + "/", 0) == 0) {
-    *error = "bus key file '" + std::string(real) +
-             "' is inside the git checkout " + cwd + ": keep keys outside the repository";
+    *error = "bus key file '" + std::string(real) + "' is inside the git checkout " + cwd +
+             ": keep keys outside the repository";
     return false;
   }
   bus::BusKey key{};

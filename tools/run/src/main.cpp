@@ -326,9 +326,9 @@ struct Listener {
   // Counters of the graph's own processes (a forged heartbeat may name any process).
   const std::vector<std::string>* processes = nullptr;
   ProcessCounters* counters = nullptr;
-  // Trailer checks per channel; on a keyed bus a forged SIM_TRUTH or BT_STATUS cannot make a
-  // failed run look grasped.
-  std::map<std::string, bus::ChannelGuard>* guards = nullptr;
+  // Trailer checks; on a keyed bus a forged SIM_TRUTH or BT_STATUS cannot make a failed run
+  // look grasped.
+  bus::RawGate* gate = nullptr;
 
   void OnTruth(const lcm::ReceiveBuffer*, const std::string&, const sim_truth_t* m) {
     const double t = 1e-6 * static_cast<double>(m->utime);
@@ -384,15 +384,8 @@ struct Listener {
 template <class Msg,
           void (Listener::*kHandler)(const lcm::ReceiveBuffer*, const std::string&, const Msg*)>
 void OnChecked(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Listener* self) {
-  std::size_t size = rbuf->data_size;
-  if (self->guards != nullptr) {
-    const auto it = self->guards->find(channel);
-    if (it == self->guards->end() ||
-        it->second.Check(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size,
-                         bus::WallClockUs(), &size,
-                         nullptr) != bus::ChannelGuard::Verdict::kAccept)
-      return;
-  }
+  std::size_t size = 0;
+  if (!self->gate->Pass(channel, rbuf->data, rbuf->data_size, &size)) return;
   Msg msg;
   if (!quadsag::bus::SafeDecode(rbuf->data, size, &msg, nullptr)) return;
   (self->*kHandler)(rbuf, channel, &msg);
@@ -489,19 +482,16 @@ int Run(const RunOptions& opt) {
       injections.push_back(inj);
     }
     // garbage, forge and clock send on the run's own bus, opened below.
-    injector.emplace(std::move(injections), [&](const std::string& channel,
-                                                const std::vector<uint8_t>& bytes) {
-      if (inject_bus == nullptr) return;
-      if (channel == bus::channels::kEstop && operator_mac != nullptr) {
-        std::vector<uint8_t> signed_bytes(bytes.size() + bus::kSignedTrailerBytes);
-        std::copy(bytes.begin(), bytes.end(), signed_bytes.begin());
-        const std::size_t n = bus::Seal(operator_auth, operator_mac.get(), channel,
-                                        signed_bytes.data(), bytes.size(), nullptr);
-        if (n > 0) inject_bus->publish(channel, signed_bytes.data(), static_cast<unsigned>(n));
-        return;
-      }
-      inject_bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
-    });
+    injector.emplace(
+        std::move(injections), [&](const std::string& channel, const std::vector<uint8_t>& bytes) {
+          if (inject_bus == nullptr) return;
+          if (channel == bus::channels::kEstop && operator_mac != nullptr) {
+            const auto d = bus::SealedDatagram(operator_auth, operator_mac.get(), channel, bytes);
+            if (!d.empty()) inject_bus->publish(channel, d.data(), static_cast<unsigned>(d.size()));
+            return;
+          }
+          inject_bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+        });
   }
 
   // The run folder: what was run (scenario, graph) next to what happened (log, outputs).
@@ -592,12 +582,8 @@ int Run(const RunOptions& opt) {
   RunMonitor monitor(mc);
   Listener listener;
   listener.monitor = &monitor;
-  std::map<std::string, bus::ChannelGuard> guards;
-  if (key) {
-    for (const char* ch : {"SIM_TRUTH", "BT_STATUS", "SAG_COMMAND", "HEARTBEAT", "ESTOP"})
-      guards.emplace(ch, bus::ChannelGuard(ch, key));
-    listener.guards = &guards;
-  }
+  bus::RawGate gate(key);
+  listener.gate = &gate;
   std::vector<std::string> graph_processes;
   for (const auto& p : graph.processes) graph_processes.push_back(p.name);
   if (injector->any()) {  // the receivers' drop counters go into the JSON line

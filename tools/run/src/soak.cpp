@@ -197,7 +197,7 @@ SoakOptions ParseSoak(const std::vector<std::string>& args) {
 // process), the driver's E-stop word. On a keyed bus every datagram is checked.
 struct Ears {
   std::unique_ptr<RunMonitor> monitor;
-  std::map<std::string, bus::ChannelGuard>* guards = nullptr;
+  bus::RawGate* gate = nullptr;
   std::map<std::string, int> pid;
   std::map<std::string, std::map<std::string, int64_t>> counters;
   bool sim_engaged = false, sim_released = false;
@@ -207,15 +207,9 @@ struct Ears {
 
   template <class Msg>
   bool Decode(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Msg* msg) {
-    std::size_t size = rbuf->data_size;
-    if (guards != nullptr) {
-      const auto it = guards->find(channel);
-      if (it == guards->end() || it->second.Check(static_cast<const uint8_t*>(rbuf->data),
-                                                  rbuf->data_size, bus::WallClockUs(), &size,
-                                                  nullptr) != bus::ChannelGuard::Verdict::kAccept)
-        return false;
-    }
-    return bus::SafeDecode(rbuf->data, size, msg, nullptr);
+    std::size_t size = 0;
+    return gate->Pass(channel, rbuf->data, rbuf->data_size, &size) &&
+           bus::SafeDecode(rbuf->data, size, msg, nullptr);
   }
 };
 
@@ -354,12 +348,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
     return 1;
   }
   Ears ears;
-  std::map<std::string, bus::ChannelGuard> guards;
-  if (key) {
-    for (const char* ch : {"SIM_TRUTH", "BT_STATUS", "SAG_COMMAND", "HEARTBEAT", "ESTOP"})
-      guards.emplace(ch, bus::ChannelGuard(ch, key));
-    ears.guards = &guards;
-  }
+  bus::RawGate gate(key);
+  ears.gate = &gate;
   lcm.subscribeFunction("SIM_TRUTH", &OnMessage<sim_truth_t, &OnTruth>, &ears);
   lcm.subscribeFunction("BT_STATUS", &OnMessage<bt_status_t, &OnBt>, &ears)->setQueueCapacity(1000);
   lcm.subscribeFunction("SAG_COMMAND", &OnMessage<sag_command_t, &OnSag>, &ears)
@@ -371,11 +361,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   bus::BusAuth auth(bus::MakeSourceId("sag soak"), key);
   std::unique_ptr<bus::Mac> mac = key ? std::make_unique<bus::Mac>(*key) : nullptr;
   const auto send = [&](const char* channel, const auto& msg) {
-    const auto n = static_cast<std::size_t>(msg.getEncodedSize());
-    std::vector<uint8_t> bytes(n + bus::kSignedTrailerBytes);
-    msg.encode(bytes.data(), 0, static_cast<int>(n));
-    const std::size_t size = bus::Seal(auth, mac.get(), channel, bytes.data(), n, nullptr);
-    if (size > 0) lcm.publish(channel, bytes.data(), static_cast<unsigned>(size));
+    const auto d = bus::SealedMessage(auth, mac.get(), channel, msg);
+    if (!d.empty()) lcm.publish(channel, d.data(), static_cast<unsigned>(d.size()));
   };
   const auto send_estop = [&](int8_t command) {
     estop_t m{};

@@ -21,10 +21,12 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace quadsag::bus {
 
@@ -152,5 +154,35 @@ class ChannelGuard {
   bool warned_ = false;
   bool warn_pending_ = false;
 };
+
+// Trailer checks for tools that subscribe with raw LCM handlers rather than bus::Subscriber
+// (the launcher, the runner, the soak): one ChannelGuard per channel, made on first use. On an
+// open bus everything passes.
+class RawGate {
+ public:
+  explicit RawGate(std::optional<BusKey> key) : key_(key) {}
+  // True when the datagram may be decoded; *payload_size is then the LCM message's size.
+  bool Pass(const std::string& channel, const void* data, std::size_t size,
+            std::size_t* payload_size, std::string* why = nullptr);
+  bool keyed() const { return key_.has_value(); }
+  int64_t refused() const { return refused_; }
+
+ private:
+  std::optional<BusKey> key_;
+  std::map<std::string, ChannelGuard> guards_;
+  int64_t refused_ = 0;
+};
+
+// `bytes` (an encoded LCM message) with the trailer of `auth`: what a node sends. For tools
+// that publish as an operator (E-stop, scenario control) on a possibly keyed bus.
+std::vector<uint8_t> SealedDatagram(BusAuth& auth, Mac* mac, std::string_view channel,
+                                    const std::vector<uint8_t>& bytes);
+template <class Msg>
+std::vector<uint8_t> SealedMessage(BusAuth& auth, Mac* mac, std::string_view channel,
+                                   const Msg& msg) {
+  std::vector<uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
+  msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return SealedDatagram(auth, mac, channel, bytes);
+}
 
 }  // namespace quadsag::bus
