@@ -121,6 +121,7 @@ struct SoakOptions {
   std::string key_file;
   double sample_s = 10;
   double max_growth = 0.05;
+  bool lockstep = false;  // --lockstep: missions paced by the slowest process, not the wall clock
   // --allow NAME=N per mission. Each mission restarts the robot clock (the scenario reload
   // starts the simulator's time over), and a clock takes a restart only on the third state that
   // continues from it: the first two are rejected by design (quadsag/bus/clock.hpp).
@@ -130,7 +131,7 @@ struct SoakOptions {
 constexpr char kSoakUsage[] =
     R"(usage: quadsag_run soak [--minutes M] [--scenario FILE] [--graph FILE]
                         [--out DIR] [--sample-s S] [--max-growth F] [--allow NAME=N]...
-                        [--key FILE]
+                        [--key FILE] [--lockstep]
 
 Runs the graph (default configs/graphs/sim.yaml) in real time for M minutes (default 30) in a
 private network namespace, missions of the scenario (default the thesis bottle on the ground)
@@ -144,7 +145,9 @@ the end, and the error counters that grew after the first mission (--allow NAME=
 mission; by default ROBOT_STATE.rejected=2 and CAMERA.rejected=2, the two stamps of each
 mission's clock restart that a robot clock refuses before it takes the third). The bus is not recorded. Exit status 0 when every process kept its memory within
 --max-growth (default 0.05), was never restarted, no error counter grew, and every mission ended
-as the scenario expects; 1 otherwise; 2 bad usage.
+as the scenario expects; 1 otherwise; 2 bad usage. --lockstep runs the simulator in lockstep
+instead (for a loaded machine, where real time cannot be kept: the missions then test the
+processes, not their speed).
 )";
 
 SoakOptions ParseSoak(const std::vector<std::string>& args) {
@@ -174,6 +177,8 @@ SoakOptions ParseSoak(const std::vector<std::string>& args) {
       o.out = value();
     else if (a == "--key")
       o.key_file = value();
+    else if (a == "--lockstep")
+      o.lockstep = true;
     else if (a == "--sample-s")
       o.sample_s = number(1, 600);
     else if (a == "--max-growth")
@@ -318,7 +323,7 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   fs::copy_file(scenario_path, out + "/scenario.yaml", fs::copy_options::overwrite_existing, ec);
   GraphOverrides ov;
   ov.scenario_path = out + "/scenario.yaml";
-  ov.realtime = true;
+  ov.realtime = !opt.lockstep;
   ov.target_class = sc.target.object_class;
   std::string graph_text;
   if (ec || !DeriveGraph(graph_file, ov, &graph_text, &error)) {
@@ -428,8 +433,9 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   Phase phase = Phase::kStarting;
   double phase_since = 0;
   double last_reset_sent = -1;
-  std::fprintf(stderr, "soak: %s for %.1f min, missions of %s; folder %s\n", graph_file.c_str(),
-               opt.minutes, sc.name.c_str(), out.c_str());
+  std::fprintf(stderr, "soak: %s for %.1f min (%s), missions of %s; folder %s\n",
+               graph_file.c_str(), opt.minutes, opt.lockstep ? "lockstep" : "real time",
+               sc.name.c_str(), out.c_str());
   const auto start_mission = [&](double now) {
     ears.monitor = std::make_unique<RunMonitor>(mc);
     ears.live = true;
@@ -546,8 +552,8 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   const std::vector<SoakVerdict> verdicts = JudgeSoak(samples, warmup, opt.max_growth, opt.allow);
   std::ostringstream md;
   const double ran_min = (MonoNow() - t0) / 60.0;
-  md << "# Soak: " << Fixed(ran_min, 1) << " min of " << graph_file << ", missions of " << sc.name
-     << "\n\n";
+  md << "# Soak: " << Fixed(ran_min, 1) << " min of " << graph_file << " ("
+     << (opt.lockstep ? "lockstep" : "real time") << "), missions of " << sc.name << "\n\n";
   int as_expected = result_counts[expected];
   md << "Missions finished: " << results.size() << " (" << as_expected << " " << expected;
   for (const auto& [r, n] : result_counts)
