@@ -302,7 +302,7 @@ void Injector::PollEstop(std::size_t k, double sim_t, double wall_now,
     m.command = command;
     m.source = "sag run --inject";
     m.reason = inj.spec;
-    publish_("ESTOP", hostile::Encode(m));
+    (operator_publish_ ? operator_publish_ : publish_)("ESTOP", hostile::Encode(m));
   };
   if (!r.fired) {
     if (sim_t < inj.t) return;

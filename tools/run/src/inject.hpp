@@ -66,6 +66,9 @@ class Injector {
   // Sends one datagram on the run's bus (garbage, forge, clock).
   using Publish = std::function<void(const std::string& channel, const std::vector<uint8_t>&)>;
   explicit Injector(std::vector<Injection> injections, Publish publish = {});
+  // The E-stop injection is the operator's, not an attacker's: on a keyed bus the runner signs
+  // what goes through this (garbage, forge and clock never do). Default: `publish`.
+  void SetOperatorPublish(Publish publish) { operator_publish_ = std::move(publish); }
 
   // Sets up datagram loss in the current network namespace (call inside the run's own
   // namespace only, before the graph starts). Returns false with a reason when it cannot.
@@ -86,10 +89,11 @@ class Injector {
   std::vector<Injection> injections_;
   std::vector<InjectionResult> results_;
   Publish publish_;
+  Publish operator_publish_;
   // Per injection: datagrams sent, the malformed list (garbage) and when sending began (wall).
   struct Stream {
     long sent = 0;
-    long skipped = 0;  // fell behind by more than a burst: not sent later
+    long skipped = 0;             // fell behind by more than a burst: not sent later
     double next_reset_wall = -1;  // estop: RESET is sent every 0.2 s (wall) for 1 s
     int resets = 0;
     double start_wall = -1;

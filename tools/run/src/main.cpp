@@ -484,14 +484,16 @@ int Run(const RunOptions& opt) {
     // garbage, forge and clock send on the run's own bus, opened below.
     injector.emplace(
         std::move(injections), [&](const std::string& channel, const std::vector<uint8_t>& bytes) {
-          if (inject_bus == nullptr) return;
-          if (channel == bus::channels::kEstop && operator_mac != nullptr) {
+          if (inject_bus != nullptr)
+            inject_bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+        });
+    if (operator_mac != nullptr)
+      injector->SetOperatorPublish(
+          [&](const std::string& channel, const std::vector<uint8_t>& bytes) {
+            if (inject_bus == nullptr) return;
             const auto d = bus::SealedDatagram(operator_auth, operator_mac.get(), channel, bytes);
             if (!d.empty()) inject_bus->publish(channel, d.data(), static_cast<unsigned>(d.size()));
-            return;
-          }
-          inject_bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
-        });
+          });
   }
 
   // The run folder: what was run (scenario, graph) next to what happened (log, outputs).

@@ -74,6 +74,26 @@ TEST(Inject, EngagesTheEstopAtItsTimeAndResetsItLater) {
   EXPECT_EQ(injector.results()[0].detail, "ENGAGE, RESET 0.500 s later");
 }
 
+// On a keyed bus the runner signs the operator's E-stop, never the garbage or forgeries sent on
+// the same channel: they take the two different paths.
+TEST(Inject, OnlyTheOperatorsEstopTakesTheOperatorPath) {
+  Injection stop, garbage, forge;
+  std::string error;
+  ASSERT_TRUE(ParseInjection("estop:1+0.5", kProcs, &stop, &error)) << error;
+  ASSERT_TRUE(ParseInjection("garbage:ESTOP@100", kProcs, &garbage, &error)) << error;
+  ASSERT_TRUE(ParseInjection("forge:ESTOP@100", kProcs, &forge, &error)) << error;
+  int attacker = 0, operator_sent = 0;
+  Injector injector({stop, garbage, forge},
+                    [&](const std::string&, const std::vector<uint8_t>&) { ++attacker; });
+  injector.SetOperatorPublish([&](const std::string& ch, const std::vector<uint8_t>&) {
+    EXPECT_EQ(ch, "ESTOP");
+    ++operator_sent;
+  });
+  for (int k = 0; k <= 300; ++k) injector.Poll(0.01 * k, {}, 100.0 + 0.01 * k);
+  EXPECT_EQ(operator_sent, 8);
+  EXPECT_GT(attacker, 400);
+}
+
 // Every channel has a type: its valid message decodes with the stamp asked for, and its
 // malformed versions are many and none of them is the valid message.
 TEST(Inject, EveryChannelHasAValidAndMalformedDatagrams) {
