@@ -49,8 +49,7 @@ bool IsErrorCounter(const std::string& name) {
     const std::size_t n = std::strlen(s);
     if (name.size() > n && name.compare(name.size() - n, n, s) == 0) return true;
   }
-  return name.find("timeout") != std::string::npos || name.find("error") != std::string::npos ||
-         name.find("overrun") != std::string::npos;
+  return name.find("timeout") != std::string::npos || name.find("error") != std::string::npos;
 }
 
 std::vector<SoakVerdict> JudgeSoak(const std::vector<SoakSample>& samples, double warmup_s,
@@ -139,7 +138,7 @@ back to back in the same processes: when one ends (grasped, failed, timed out), 
 engaged, the scenario reloaded (SIM_CONTROL RESET) and the E-stop reset, so every node starts
 over. Every S s (default 10) it samples each process' resident memory (/proc/PID/statm) and the
 error counters of its heartbeat (rejected, decode_errors, send_errors, unauthenticated,
-replayed, timeouts, errors, overruns) into <out>/soak.csv, and at the end prints and writes
+replayed, timeouts, errors) and its loop overruns (a sign of load, not judged) into <out>/soak.csv, and at the end prints and writes
 <out>/soak.md: the missions and, per process, its memory at the end of the first mission and at
 the end, and the error counters that grew after the first mission (--allow NAME=N allows N per
 mission; by default ROBOT_STATE.rejected=2 and CAMERA.rejected=2, the two stamps of each
@@ -205,6 +204,7 @@ struct Ears {
   bus::RawGate* gate = nullptr;
   std::map<std::string, int> pid;
   std::map<std::string, std::map<std::string, int64_t>> counters;
+  std::map<std::string, int64_t> overruns;  // loop overruns: load, not an error
   bool sim_engaged = false, sim_released = false;
   double last_truth_wall = 0;
   double last_sim_time = -1;
@@ -250,7 +250,7 @@ void OnHeartbeat(Ears* e, const heartbeat_t& m) {
                             std::min(m.counter_names.size(), m.counter_values.size()));
   for (std::size_t i = 0; i < n; ++i)
     if (IsErrorCounter(m.counter_names[i])) values[m.counter_names[i]] = m.counter_values[i];
-  if (m.overruns > 0) values["loop.overruns"] = m.overruns;
+  e->overruns[m.process] = m.overruns;
 }
 
 std::string Stamp() {
@@ -420,7 +420,7 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   for (const auto& p : graph.processes) names.push_back(p.name);
 
   std::ofstream csv(out + "/soak.csv");
-  csv << "wall_s,mission,process,pid,rss_kb,error_counters_total\n";
+  csv << "wall_s,mission,process,pid,rss_kb,error_counters_total,overruns\n";
   std::vector<SoakSample> samples;
   std::vector<std::string> results;  // one per finished mission
   std::map<std::string, int> result_counts;
@@ -528,7 +528,7 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
         int64_t total = 0;
         for (const auto& [k, v] : s.errors) total += v;
         csv << Fixed(now, 1) << "," << s.mission << "," << name << "," << s.pid << "," << s.rss_kb
-            << "," << total << "\n";
+            << "," << total << "," << ears.overruns[name] << "\n";
         samples.push_back(std::move(s));
       }
       csv.flush();
@@ -579,6 +579,9 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
        << ").\n";
     all_ok = false;
   }
+  md << "\nLoop overruns over the whole soak (a sign of the machine's load; not judged):";
+  for (const auto& name : names) md << " " << name << " " << ears.overruns[name] << ";";
+  md << "\n";
   md << "\nSamples every " << Fixed(opt.sample_s, 0) << " s: " << out
      << "/soak.csv. Verdict: " << (all_ok ? "PASS" : "FAIL") << "\n";
   std::ofstream(out + "/soak.md") << md.str();

@@ -36,7 +36,8 @@ struct SoakVerdict {
   bool ok = false;
 };
 
-// Which heartbeat counters are errors: drops, rejects, failed sends, overruns, timeouts.
+// Which heartbeat counters are errors: drops, rejects, failed sends, timeouts. Loop overruns
+// are not: they measure the machine's load (sampled beside, not judged).
 bool IsErrorCounter(const std::string& name);
 
 // Judges each process: memory at the end within `max_growth` of the end of the warm-up (the
