@@ -11,7 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 include(CTest)  # provides BUILD_TESTING (ON by default)
-option(QUADSAG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF, ON (= address,undefined), or a list for -fsanitize=, e.g. "thread" (a build folder of its own).
+set(QUADSAG_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (address,undefined), or e.g. thread")
+option(QUADSAG_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 option(QUADSAG_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(QUADSAG_BENCHMARKS "Build the Google Benchmark targets" OFF)
 

@@ -6,9 +6,35 @@ target_compile_options(quadsag_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
                        -Wnon-virtual-dtor -Wno-unused-parameter
                        $<$<BOOL:${QUADSAG_WERROR}>:-Werror>)
 
-if(QUADSAG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+# Sanitizers apply to every target (our libraries, tests and processes alike).
+set(quadsag_sanitizers "")
+if(QUADSAG_SANITIZE MATCHES "^(ON|On|on|TRUE|True|true|YES|yes|1)$")
+  set(quadsag_sanitizers "address,undefined")
+elseif(QUADSAG_SANITIZE)
+  set(quadsag_sanitizers "${QUADSAG_SANITIZE}")
+endif()
+if(QUADSAG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "QUADSAG_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14 "
+                        "-DCMAKE_C_COMPILER=clang-14; the compiler is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(NOT quadsag_sanitizers)
+    set(quadsag_sanitizers "address,undefined")
+  endif()
+  # Coverage feedback from the code under test; the fuzz executables add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(quadsag_sanitizers)
+  if(quadsag_sanitizers MATCHES "thread" AND quadsag_sanitizers MATCHES "address")
+    message(FATAL_ERROR "QUADSAG_SANITIZE: thread and address cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=${quadsag_sanitizers} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${quadsag_sanitizers})
+  if(quadsag_sanitizers MATCHES "undefined")
+    # A UB report fails the test instead of scrolling by.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  message(STATUS "quadsag: sanitizers ${quadsag_sanitizers}")
 endif()
 
 # Several people add folders in parallel: a test whose sources are not written yet is skipped

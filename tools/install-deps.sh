@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
   iproute2 util-linux procps
   nftables  # sag run --inject loss:P where the kernel has no sch_netem (tc netem)
+  clang-14 libclang-rt-14-dev  # tools/fuzz/run.sh: libFuzzer and the clang sanitizer runtimes
 )
 if [[ "${1:-}" == "--with-java" ]]; then
   packages+=(default-jdk-headless liblcm-java)
