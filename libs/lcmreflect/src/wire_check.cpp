@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cstdint>
+#include <cstring>
 #include <set>
 #include <stdexcept>
 
@@ -81,6 +82,11 @@ struct WireChecker::Walk {
         pos += 4;
         if (length < 1 || length > o.max_string) return Fail(Failure::kBadString, o, length);
         if (!Need(o, static_cast<size_t>(length))) return false;
+        // LCM's encoder writes strlen() bytes and a NUL: a string with a NUL inside, or none at
+        // its end, decodes but cannot be encoded again (a relaying Publisher would fail).
+        const auto* text = data + pos;
+        if (text[length - 1] != 0 || std::memchr(text, 0, static_cast<size_t>(length - 1)))
+          return Fail(Failure::kStringNul, o, length);
         pos += static_cast<size_t>(length);
         return true;
       }
@@ -305,6 +311,10 @@ bool WireChecker::Check(int index, const void* data, size_t size, std::string* w
     case Failure::kBadString:
       *why = name + ": string length " + value + " is outside 1.." + std::to_string(op.max_string) +
              " (it counts the terminating NUL)";
+      break;
+    case Failure::kStringNul:
+      *why = name + ": string of length " + value +
+             " does not end with its only NUL (LCM strings hold no NUL byte)";
       break;
     case Failure::kTooDeep:
       *why = name + ": nested more than " + std::to_string(max_depth_) + " levels deep";

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -197,6 +198,40 @@ TEST_F(WireCheckTest, StringLengthsOutsideOneToTheLimitFail) {
   EXPECT_EQ(Why("quadsag.detections_t", Encode(det)),
             "quadsag.detection_t.class_name: string length 301 is outside 1..256 (it counts the "
             "terminating NUL)");
+}
+
+// Found by tests/fuzz (fuzz_messages, corpus/messages/crash-heartbeat-nul-in-string): a heartbeat
+// whose process name held a NUL passed the check and decoded, but lcm-gen's encoder writes only
+// up to the first NUL, so the message could not be encoded again (Publisher: "encode failed").
+TEST_F(WireCheckTest, StringsWithANulInsideOrNoneAtTheEndFail) {
+  auto bytes = Encode(Tricky(1, 1));  // text "ab": length 3 at kTextLength, bytes 'a' 'b' NUL
+  ASSERT_TRUE(
+      checker_.Check(Type("lcmreflect_test.tricky_t"), bytes.data(), bytes.size(), nullptr));
+  auto inside = bytes;
+  inside.at(kTextLength + 4) = 0;  // "\0b"
+  EXPECT_EQ(Why("lcmreflect_test.tricky_t", inside),
+            "lcmreflect_test.tricky_t.text: string of length 3 does not end with its only NUL "
+            "(LCM strings hold no NUL byte)");
+  auto unterminated = bytes;
+  unterminated.at(kTextLength + 6) = 'c';  // "abc" without its NUL
+  EXPECT_EQ(Why("lcmreflect_test.tricky_t", unterminated),
+            "lcmreflect_test.tricky_t.text: string of length 3 does not end with its only NUL "
+            "(LCM strings hold no NUL byte)");
+  // The same in a string array, in the fuzzer's own type.
+  quadsag::heartbeat_t hb{};
+  hb.process = "trunk_controller";
+  hb.num_counters = 1;
+  hb.counter_names = {"ROBOT_STATE.rejected"};
+  hb.counter_values = {2};
+  auto hb_bytes = Encode(hb);
+  ASSERT_TRUE(
+      checker_.Check(Type("quadsag.heartbeat_t"), hb_bytes.data(), hb_bytes.size(), nullptr));
+  const auto at = std::search(hb_bytes.begin(), hb_bytes.end(), hb.counter_names[0].begin(),
+                              hb.counter_names[0].end());
+  ASSERT_NE(at, hb_bytes.end());
+  *(at + 5) = 0;  // "ROBOT\0STATE.rejected"
+  EXPECT_NE(Why("quadsag.heartbeat_t", hb_bytes).find("quadsag.heartbeat_t.counter_names: string"),
+            std::string::npos);
 }
 
 TEST_F(WireCheckTest, RecursionDeeperThanTheLimitFails) {

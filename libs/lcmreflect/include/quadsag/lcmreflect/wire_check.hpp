@@ -4,10 +4,11 @@
 // build every string from the length it claims, before they know whether the bytes are there: a
 // negative string length throws, a count of 20,000,000 allocates gigabytes. WireChecker walks
 // the bytes with the schema instead, without allocating: the fingerprint, every string length
-// (1..limit, counting the NUL, and inside the buffer), every array count (0..limit, and no more
-// elements than the bytes left can hold at the smallest size of one element) and the nesting
-// depth. A message it accepts decodes with the generated decoder without an exception and with
-// allocations bounded by the limits and the size of the message.
+// (1..limit, counting the NUL, and inside the buffer) and that the NUL is the string's last and
+// only zero byte, every array count (0..limit, and no more elements than the bytes left can hold
+// at the smallest size of one element) and the nesting depth. A message it accepts decodes with
+// the generated decoder without an exception and with allocations bounded by the limits and the
+// size of the message, and encodes again to the same bytes.
 #pragma once
 
 #include <cstddef>
@@ -84,6 +85,7 @@ class WireChecker {
     kCountOverLimit,
     kCountOverBytes,
     kBadString,
+    kStringNul,  // a NUL inside the string, or none at its end
     kTooDeep
   };
   struct Walk;
