@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# CI step (after tools/sag test): unit tests under sanitizers.
+#   tools/ci/sanitize.sh [asan] [asan-gcc] [tsan]     (asan and tsan when none is named)
+# asan:     ASan+UBSan with clang in the fuzz build folder (<build>-fuzz, QUADSAG_FUZZ=ON): the
+#           libraries are compiled once for the fuzz targets and these tests. The unit tests of
+#           libs/, procs/, the scenario and graph loaders and the hostile-datagram test.
+# asan-gcc: the same tests with gcc, QUADSAG_SANITIZE=ON, in <build>-asan (slower to build).
+# tsan:     gcc, QUADSAG_SANITIZE=thread, in <build>-tsan: the bus and launcher tests.
+# <build> is $QUADSAG_BUILD_DIR or <repo>/build. Tests run in a private network namespace
+# (tools/isolated), as in tools/sag test. Prints each step's time.
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+base="${QUADSAG_BUILD_DIR:-$repo/build}"
+jobs="${QUADSAG_JOBS:-$(nproc)}"
+steps=("$@")
+[[ ${#steps[@]} -gt 0 ]] || steps=(asan tsan)
+
+asan_targets=(arm_control_test behavior_allocation_test behavior_blackboard_test
+  behavior_control_nodes_test behavior_decorator_nodes_test behavior_loader_errors_test
+  behavior_sag_tree_test behavior_xml_test bus_test config_test lcmreflect_test
+  locomotion_unit_test model_arm_test model_description_test model_leg_test servoing_test
+  arm_controller_node_test supervisor_test trunk_controller_node_test scenario_test
+  launcher_graph_test hostile_subscriber_test)
+tsan_targets=(bus_test launcher_graph_test launcher_integration_test quadsag_launch
+  quadsag_heartbeat_node)
+# Script tests (missions, golden replays, packaging) need programs not built here; tests of
+# executables not built are listed by CTest as *_NOT_BUILT.
+skip='_NOT_BUILT|^(driver_check_simulator|estop_simulator|e2e_|faults_|grasp_sim_|logtools_integration|package_consumer|replay_golden_)'
+
+# run_step NAME DIR CMAKE_ARGS -- TARGETS...: configure once, build the targets, run their tests.
+run_step() {
+  local name="$1" dir="$2" start=$SECONDS status=0 args=()
+  shift 2
+  while [[ "$1" != -- ]]; do args+=("$1"); shift; done
+  shift
+  echo "ci sanitize $name: $# targets in $dir"
+  if [[ ! -f "$dir/build.ninja" ]]; then
+    cmake -S "$repo" -B "$dir" -G Ninja "${args[@]}" >/dev/null || return 2
+  fi
+  nice -n 10 cmake --build "$dir" -j "$jobs" --target "$@" || return 2
+  echo "ci sanitize $name: built in $((SECONDS - start)) s"
+  (cd "$dir" && "$repo/tools/isolated" ctest --output-on-failure -j "$jobs" --timeout 600 \
+     -E "$skip" ${QUADSAG_SANITIZE_CTEST_ARGS:-}) || status=$?
+  echo "ci sanitize $name: $((SECONDS - start)) s in all; exit $status"
+  return "$status"
+}
+
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+clang_dir="${QUADSAG_FUZZ_BUILD_DIR:-$base-fuzz}"
+cxx="$(command -v clang++-14 || command -v clang++ || echo clang++)"
+cc="$(command -v clang-14 || command -v clang || echo clang)"
+result=0
+for step in "${steps[@]}"; do
+  case "$step" in
+    asan) run_step asan "$clang_dir" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_C_COMPILER="$cc" \
+            -DQUADSAG_FUZZ=ON -- "${asan_targets[@]}" || result=1 ;;
+    asan-gcc) run_step asan-gcc "$base-asan" -DQUADSAG_SANITIZE=ON \
+                -DQUADSAG_WERROR="${QUADSAG_WERROR:-OFF}" -- "${asan_targets[@]}" || result=1 ;;
+    tsan) run_step tsan "$base-tsan" -DQUADSAG_SANITIZE=thread \
+            -DQUADSAG_WERROR="${QUADSAG_WERROR:-OFF}" -- "${tsan_targets[@]}" || result=1 ;;
+    *) echo "sanitize: unknown step '$step' (asan, asan-gcc, tsan)" >&2; exit 2 ;;
+  esac
+done
+exit "$result"
