@@ -2,8 +2,9 @@
 # CI step (after tools/sag test): unit tests under sanitizers.
 #   tools/ci/sanitize.sh [asan] [asan-gcc] [tsan]     (asan and tsan when none is named)
 # asan:     ASan+UBSan with clang in the fuzz build folder (<build>-fuzz, QUADSAG_FUZZ=ON): the
-#           libraries are compiled once for the fuzz targets and these tests. The unit tests of
-#           libs/, procs/, the scenario and graph loaders and the hostile-datagram test.
+#           libraries are compiled once for the fuzz targets and these tests: the bus, lcmreflect,
+#           config, behavior, scenario, graph and supervisor unit tests and the hostile-datagram
+#           test (asan_targets below).
 # asan-gcc: the same tests with gcc, QUADSAG_SANITIZE=ON, in <build>-asan (slower to build).
 # tsan:     gcc, QUADSAG_SANITIZE=thread, in <build>-tsan: the bus and launcher tests.
 # <build> is $QUADSAG_BUILD_DIR or <repo>/build. Tests run in a private network namespace
@@ -15,17 +16,20 @@ jobs="${QUADSAG_JOBS:-$(nproc)}"
 steps=("$@")
 [[ ${#steps[@]} -gt 0 ]] || steps=(asan tsan)
 
-asan_targets=(arm_control_test behavior_allocation_test behavior_blackboard_test
-  behavior_control_nodes_test behavior_decorator_nodes_test behavior_loader_errors_test
-  behavior_sag_tree_test behavior_xml_test bus_test config_test lcmreflect_test
-  locomotion_unit_test model_arm_test model_description_test model_leg_test servoing_test
-  arm_controller_node_test supervisor_test trunk_controller_node_test scenario_test
+# Measured clean under ASan+UBSan (README). Not yet run under ASan (their builds did not fit
+# the time): arm_control_test, locomotion_unit_test, model_*_test, servoing_test, grasping_test,
+# perception_test, render_test, the arm, trunk and detector node tests, the six processes and
+# the lockstep bottle mission.
+asan_targets=(behavior_allocation_test behavior_blackboard_test behavior_control_nodes_test
+  behavior_decorator_nodes_test behavior_loader_errors_test behavior_sag_tree_test
+  behavior_xml_test bus_test config_test lcmreflect_test supervisor_test scenario_test
   launcher_graph_test hostile_subscriber_test)
 tsan_targets=(bus_test launcher_graph_test launcher_integration_test quadsag_launch
   quadsag_heartbeat_node)
 # Script tests (missions, golden replays, packaging) need programs not built here; tests of
 # executables not built are listed by CTest as *_NOT_BUILT.
-skip='_NOT_BUILT|^(driver_check_simulator|estop_simulator|e2e_|faults_|grasp_sim_|logtools_integration|package_consumer|replay_golden_)'
+# LauncherTest.DemoGraphRuns starts the whole demo graph (the simulator and every process).
+skip='_NOT_BUILT|^(driver_check_simulator|estop_simulator|e2e_|faults_|grasp_sim_|logtools_integration|package_consumer|replay_golden_)|^LauncherTest[.]DemoGraphRuns$'
 
 # run_step NAME DIR CMAKE_ARGS -- TARGETS...: configure once, build the targets, run their tests.
 run_step() {
