@@ -20,7 +20,7 @@ function(quadsag_add_fuzzer name)
   # The committed corpus (crash inputs included) replayed once: a regression test.
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   if(IS_DIRECTORY ${corpus})
-    add_test(NAME fuzz_corpus_${name} COMMAND ${target} -runs=0 ${corpus})
+    add_test(NAME fuzz_corpus_${name} COMMAND ${target} -runs=0 -timeout=10 ${corpus})
     set_tests_properties(fuzz_corpus_${name} PROPERTIES LABELS fuzz TIMEOUT 300)
   endif()
 endfunction()

@@ -23,7 +23,7 @@ steps=("$@")
 asan_targets=(behavior_allocation_test behavior_blackboard_test behavior_control_nodes_test
   behavior_decorator_nodes_test behavior_loader_errors_test behavior_sag_tree_test
   behavior_xml_test bus_test config_test lcmreflect_test supervisor_test scenario_test
-  launcher_graph_test hostile_subscriber_test)
+  launcher_graph_test hostile_subscriber_test replay_log_io_test)
 tsan_targets=(bus_test launcher_graph_test launcher_integration_test quadsag_launch
   quadsag_heartbeat_node)
 # Script tests (missions, golden replays, packaging) need programs not built here; tests of

@@ -12,3 +12,10 @@ target_compile_definitions(quadsag_replay_engine PRIVATE QUADSAG_SOURCE_DIR="${P
 quadsag_add_executable(quadsag_replay SOURCES src/main.cpp
   DEPS quadsag_replay_engine quadsag_logtools_common)
 set_target_properties(quadsag_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# The log reader alone (its hostile-file cases), without the engine's controller nodes.
+quadsag_add_test(replay_log_io_test SOURCES test/log_io_test.cpp src/log_io.cpp
+  DEPS PkgConfig::LCM LABELS unit)
+if(TARGET replay_log_io_test)
+  target_include_directories(replay_log_io_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <lcm/lcm-cpp.hpp>
+#include <memory>
 #include <system_error>
 
 namespace quadsag::replay {
@@ -31,7 +32,32 @@ bool ForEachLogEvent(
   int64_t events = 0;
   // Bytes of the events read: magic, event number, timestamp, two lengths, channel, data.
   int64_t consumed = 0;
-  while (const lcm::LogEvent* e = log.readNextEvent()) {
+  // LCM allocates whatever lengths an event header claims before it reads them: a 569-byte file
+  // claiming 2 GB of data cost a 2 GB allocation (found by tests/fuzz fuzz_log). The next header
+  // (where LCM will find it: the next magic from here) is peeked first; one that claims more
+  // than the file holds ends the read as corrupt.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> peek(std::fopen(path.c_str(), "rb"), std::fclose);
+  const auto claims_too_much = [&] {
+    if (peek == nullptr || std::fseek(peek.get(), static_cast<long>(consumed), SEEK_SET) != 0)
+      return false;
+    uint32_t window = 0;
+    int64_t at = consumed;
+    for (int c; window != 0xEDA1DA01u && (c = std::fgetc(peek.get())) != EOF; ++at)
+      window = (window << 8) | static_cast<uint32_t>(c);
+    uint8_t h[24];
+    if (window != 0xEDA1DA01u || std::fread(h, 1, sizeof h, peek.get()) != sizeof h)
+      return false;  // no further event: LCM reports the end or the cut itself
+    const auto be32 = [&](int i) {
+      return static_cast<int32_t>((uint32_t{h[i]} << 24) | (uint32_t{h[i + 1]} << 16) |
+                                  (uint32_t{h[i + 2]} << 8) | uint32_t{h[i + 3]});
+    };
+    // After the magic: event number (8), timestamp (8), channel and data lengths.
+    const int64_t channel = be32(16), data = be32(20);
+    return channel < 0 || data < 0 || 24 + channel + data > file_size - at;
+  };
+  while (!claims_too_much()) {
+    const lcm::LogEvent* e = log.readNextEvent();
+    if (e == nullptr) break;
     ++events;
     consumed += 28 + static_cast<int64_t>(e->channel.size()) + e->datalen;
     if (e->datalen < 0) {
