@@ -38,10 +38,11 @@ bool ForEachLogEvent(
   // than the file holds ends the read as corrupt.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> peek(std::fopen(path.c_str(), "rb"), std::fclose);
   const auto claims_too_much = [&] {
-    if (peek == nullptr || std::fseek(peek.get(), static_cast<long>(consumed), SEEK_SET) != 0)
-      return false;
+    // Where LCM is, not `consumed`: LCM skips garbage between events.
+    const long here = std::ftell(log.getFilePtr());
+    if (peek == nullptr || here < 0 || std::fseek(peek.get(), here, SEEK_SET) != 0) return false;
     uint32_t window = 0;
-    int64_t at = consumed;
+    int64_t at = here;
     for (int c; window != 0xEDA1DA01u && (c = std::fgetc(peek.get())) != EOF; ++at)
       window = (window << 8) | static_cast<uint32_t>(c);
     uint8_t h[24];
