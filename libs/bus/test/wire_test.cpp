@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "quadsag/bus/sample_messages.hpp"
@@ -112,6 +114,26 @@ TEST(Wire, SafeDecodeNamesTheReason) {
   EXPECT_EQ(why,
             "cannot decode 3 bytes as robot_state_t: 3 bytes, shorter than the 8-byte fingerprint "
             "of quadsag.robot_state_t");
+}
+
+// The input tests/fuzz found (corpus/messages/crash-heartbeat-nul-in-string): a HEARTBEAT whose
+// process name holds a NUL decoded, but could not be encoded again (lcm-gen's encoder stops at
+// the first NUL), so a process relaying the name could not publish. It is now a decode error.
+TEST(Wire, AStringWithANulInsideIsADecodeError) {
+  heartbeat_t hb = samples::Heartbeat();
+  hb.process = "trunk_controller";
+  auto bytes = Encode(hb);
+  const std::string name = "trunk_controller";
+  const auto at = std::search(bytes.begin(), bytes.end(), name.begin(), name.end());
+  ASSERT_NE(at, bytes.end());
+  *(at + 5) = 0;  // "trunk\0controller"
+  heartbeat_t out{};
+  std::string why;
+  EXPECT_FALSE(SafeDecode(bytes.data(), bytes.size(), &out, &why));
+  EXPECT_NE(why.find("quadsag.heartbeat_t.process: string of length 17 does not end with its only "
+                     "NUL"),
+            std::string::npos)
+      << why;
 }
 
 }  // namespace
