@@ -12,6 +12,7 @@ packages=(
   libssl-dev  # HMAC-SHA256 of the authenticated bus (libcrypto)
   iproute2 util-linux procps
   nftables  # sag run --inject loss:P where the kernel has no sch_netem (tc netem)
+  clang-14 libclang-rt-14-dev  # tools/fuzz/run.sh: libFuzzer and the clang sanitizer runtimes
 )
 if [[ "${1:-}" == "--with-java" ]]; then
   packages+=(default-jdk-headless liblcm-java)
