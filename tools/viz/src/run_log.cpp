@@ -8,6 +8,7 @@
 
 #include "quadsag/arm_status_t.hpp"
 #include "quadsag/bt_status_t.hpp"
+#include "quadsag/bus/auth.hpp"
 #include "quadsag/bus/channels.hpp"
 #include "quadsag/bus/wire.hpp"
 #include "quadsag/detections_t.hpp"
@@ -36,8 +37,11 @@ Eigen::Quaterniond Q(const double* q) {
 // decode error, never an exception that ends the whole video or plot.
 template <class Msg>
 bool Decode(const lcm::LogEvent& e, Msg* msg) {
-  return e.datalen >= 0 && bus::SafeDecode(e.data, static_cast<size_t>(e.datalen), msg, nullptr) &&
-         msg->getEncodedSize() == e.datalen;
+  if (e.datalen < 0) return false;
+  // The message is what precedes the datagram's trailer (sender, sequence, MAC), if any.
+  const std::size_t size = bus::ParseTrailer(e.data, static_cast<size_t>(e.datalen)).payload_size;
+  return bus::SafeDecode(e.data, size, msg, nullptr) &&
+         static_cast<std::size_t>(msg->getEncodedSize()) == size;
 }
 
 // Checks what lcm::LogFile would not: that the path is a readable, non-empty LCM log.
