@@ -68,11 +68,14 @@ for t in "${targets[@]}"; do
   out="$run/$t"
   mkdir -p "$out/corpus"
   read -r -a dirs <<<"$(extra_seeds "$t")"
+  # The committed seeds, where a target has any (git keeps no empty folder: lcm_decode's seeds
+  # are all generated, and libFuzzer exits on a corpus folder that does not exist).
+  [[ -d "$repo/tests/fuzz/corpus/$t" ]] && dirs=("$repo/tests/fuzz/corpus/$t" "${dirs[@]}")
   status=0
   # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: so is 2 GB.
   "$build/bin/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$out/" "$out/corpus" "$repo/tests/fuzz/corpus/$t" \
-    "${dirs[@]}" >"$out/fuzz.log" 2>&1 || status=$?
+    -print_final_stats=1 -artifact_prefix="$out/" "$out/corpus" "${dirs[@]}" \
+    >"$out/fuzz.log" 2>&1 || status=$?
   execs="$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$out/fuzz.log" | grep -oE '[0-9]+$' |
            tail -n1 || true)"
   rate="$(grep -oE 'stat::average_exec_per_sec: *[0-9]+' "$out/fuzz.log" | grep -oE '[0-9]+$' |
