@@ -63,13 +63,6 @@ double WallNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string Stamp() {
-  char buf[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", std::localtime(&now));
-  return buf;
-}
-
 std::string DefaultOut(const std::string& prefix) {
   const char* root = std::getenv("QUADSAG_RUN_ROOT");
   return std::string(root && root[0] ? root : "runs") + "/" + prefix + "-" + Stamp();

@@ -51,12 +51,6 @@ int RunQuiet(const std::vector<std::string>& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string Fixed(double v, int digits) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
 // A bus channel's message type, as the sample message to forge and to garble.
 struct ChannelType {
   const char* channel;

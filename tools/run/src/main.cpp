@@ -155,13 +155,6 @@ std::string ResolvePath(const std::string& path) {
   return fs::absolute(path).lexically_normal().string();
 }
 
-std::string Stamp() {
-  char buf[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", std::localtime(&now));
-  return buf;
-}
-
 bool WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
@@ -609,39 +602,20 @@ int Run(const RunOptions& opt) {
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGHUP, &sa, nullptr);
 
-  const std::string launcher_exe = SelfDir() + "/quadsag_launch";
-  std::vector<std::string> largs = {
-      launcher_exe, run_dir + "/graph.yaml", "--record", "--run-dir", run_dir, "--lcm-url", url};
-  if (!key_file.empty()) {
-    largs.push_back("--key");
-    largs.push_back(key_file);
-  }
-  const pid_t launcher_pid = fork();
+  LauncherStart start;
+  start.launcher = SelfDir() + "/quadsag_launch";
+  start.graph_file = run_dir + "/graph.yaml";
+  start.run_dir = run_dir;
+  start.lcm_url = url;
+  start.key_file = key_file;
+  start.repo_root = RepoRoot();
+  start.record = true;
+  start.verbose = opt.verbose;
+  const pid_t launcher_pid = StartLauncher(start, &error);
   if (launcher_pid < 0) {
-    rec.reason = std::string("fork: ") + std::strerror(errno);
+    rec.reason = error;
     return emit(1);
   }
-  if (launcher_pid == 0) {
-    // Own process group: a terminal's Ctrl-C reaches quadsag_run, which stops the graph in order.
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    const std::string out_file = run_dir + "/launch.log";
-    const int fd = open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (opt.verbose) {
-      dup2(STDERR_FILENO, STDOUT_FILENO);
-    } else if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-    }
-    if (chdir(RepoRoot().c_str()) != 0) _exit(126);  // graphs name configs from the root
-    std::vector<char*> argv;
-    for (auto& a : largs) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    std::fprintf(stderr, "quadsag_run: cannot start %s: %s\n", argv[0], std::strerror(errno));
-    _exit(127);
-  }
-  setpgid(launcher_pid, launcher_pid);
 
   std::vector<std::string> names;
   for (const auto& p : graph.processes) names.push_back(p.name);

@@ -1,11 +1,18 @@
 #include "run_support.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <ctime>
 
 namespace quadsag::run {
 namespace {
@@ -333,6 +340,56 @@ std::string AttemptsLine(int closes, int displaced_closes) {
          std::to_string(displaced_closes) + " of them (" +
          (closes > 0 ? Num(100.0 * displaced_closes / closes, "%.1f") : std::string("-")) +
          " %) on a target displaced more than 1 cm since the reach began";
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::string Stamp() {
+  char buf[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", std::localtime(&now));
+  return buf;
+}
+
+int StartLauncher(const LauncherStart& s, std::string* error) {
+  std::vector<std::string> args = {s.launcher, s.graph_file, "--run-dir",
+                                   s.run_dir,  "--lcm-url",  s.lcm_url};
+  if (s.record) args.push_back("--record");
+  if (!s.key_file.empty()) {
+    args.push_back("--key");
+    args.push_back(s.key_file);
+  }
+  const pid_t pid = fork();
+  if (pid < 0) {
+    *error = std::string("fork: ") + std::strerror(errno);
+    return -1;
+  }
+  if (pid == 0) {
+    // Own process group: a terminal's Ctrl-C reaches the runner, which stops the graph in order.
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    const int fd =
+        open((s.run_dir + "/launch.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (s.verbose) {
+      dup2(STDERR_FILENO, STDOUT_FILENO);
+    } else if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+    }
+    if (chdir(s.repo_root.c_str()) != 0) _exit(126);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "cannot start %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  return pid;
 }
 
 }  // namespace quadsag::run

@@ -71,4 +71,20 @@ std::string BatchCsv(const std::vector<RunRecord>& runs);
 // the reach began" (no newline; P "-" without closes): the batch summary's and report's line.
 std::string AttemptsLine(int closes, int displaced_closes);
 
+// "%.*f" of v; the local time as YYYYmmdd-HHMMSS (run and batch folder names).
+std::string Fixed(double v, int digits);
+std::string Stamp();
+
+// quadsag_launch on a run's graph, as a child in its own process group that dies with this
+// process: --run-dir, --lcm-url, --key when keyed, --record when asked; its output in
+// <run_dir>/launch.log (or on stderr with `verbose`), started from the repository root (graphs
+// name configs from there). Returns the pid, or -1 with *error.
+struct LauncherStart {
+  std::string launcher;  // path of quadsag_launch
+  std::string graph_file, run_dir, lcm_url, key_file, repo_root;
+  bool record = false;
+  bool verbose = false;
+};
+int StartLauncher(const LauncherStart& s, std::string* error);
+
 }  // namespace quadsag::run

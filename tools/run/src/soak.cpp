@@ -1,8 +1,6 @@
 #include "soak.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -253,19 +251,6 @@ void OnHeartbeat(Ears* e, const heartbeat_t& m) {
   e->overruns[m.process] = m.overruns;
 }
 
-std::string Stamp() {
-  char buf[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", std::localtime(&now));
-  return buf;
-}
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 }  // namespace
 
 int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
@@ -382,33 +367,18 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
   sa.sa_handler = OnSignal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  std::vector<std::string> largs = {
-      ctx.self_dir + "/quadsag_launch", out + "/graph.yaml", "--run-dir", out, "--lcm-url", url};
-  if (!key_file.empty()) {
-    largs.push_back("--key");
-    largs.push_back(key_file);
-  }
-  const pid_t launcher_pid = fork();
-  if (launcher_pid == 0) {
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    const int fd = open((out + "/launch.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-    }
-    if (chdir(ctx.repo_root.c_str()) != 0) _exit(126);
-    std::vector<char*> argv;
-    for (auto& a : largs) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
+  LauncherStart start;
+  start.launcher = ctx.self_dir + "/quadsag_launch";
+  start.graph_file = out + "/graph.yaml";
+  start.run_dir = out;
+  start.lcm_url = url;
+  start.key_file = key_file;
+  start.repo_root = ctx.repo_root;  // not recorded: 30 minutes of camera frames
+  const pid_t launcher_pid = StartLauncher(start, &error);
   if (launcher_pid < 0) {
-    std::fprintf(stderr, "quadsag_run soak: fork: %s\n", std::strerror(errno));
+    std::fprintf(stderr, "quadsag_run soak: %s\n", error.c_str());
     return 1;
   }
-  setpgid(launcher_pid, launcher_pid);
 
   MonitorConfig mc;
   mc.lift_height = sc.success.lift_height;
