@@ -52,6 +52,16 @@ class NodeTest : public ::testing::Test {
     for (int i = 0; i < 3; ++i) bus_->HandleAvailable();
   }
 
+  // The supervisor's command to hold the home posture (sequence 3) at `utime`, handled.
+  void SendHomePosture(int64_t utime = 1000) {
+    sag_command_t sag{};
+    sag.utime = utime;
+    sag.sequence = 3;
+    sag.arm_units = sag_command_t::ARM_HOME_POSTURE;
+    PublishRaw(*bus_, ch::kSagCommand, sag);
+    Pump();
+  }
+
   model::RobotDescription desc_;
   std::unique_ptr<model::ArmModel> arm_;
   arm_control::ArmControlConfig config_;
@@ -64,12 +74,7 @@ class NodeTest : public ::testing::Test {
 };
 
 TEST_F(NodeTest, AnswersEveryStateWithACommandOfTheSameUtime) {
-  sag_command_t sag{};
-  sag.utime = 1000;
-  sag.sequence = 3;
-  sag.arm_units = sag_command_t::ARM_HOME_POSTURE;
-  PublishRaw(*bus_, ch::kSagCommand, sag);
-  Pump();
+  SendHomePosture();
   for (int k = 1; k <= 100; ++k) {
     PublishRaw(*bus_, ch::kRobotState, State(k * 1000));
     Pump();
@@ -117,12 +122,7 @@ TEST_F(NodeTest, NaNStateNeverProducesNaN) {
 TEST_F(NodeTest, AnEstopAnswersWithDampingOnlyUntilReleased) {
   bus::Estop op(*bus_, bus::EstopRole::kNode, "operator");
   bus::Estop driver(*bus_, bus::EstopRole::kDriver, "sim");
-  sag_command_t sag{};
-  sag.utime = 1000;
-  sag.sequence = 3;
-  sag.arm_units = sag_command_t::ARM_HOME_POSTURE;
-  PublishRaw(*bus_, ch::kSagCommand, sag);
-  Pump();
+  SendHomePosture();
   ASSERT_TRUE(op.Send(estop_t::ENGAGE));
   Pump();
   for (int k = 2; k <= 40; ++k) {
@@ -144,9 +144,7 @@ TEST_F(NodeTest, AnEstopAnswersWithDampingOnlyUntilReleased) {
   Pump();
   EXPECT_EQ(heartbeats_->latest().state, int8_t{heartbeat_t::FAULT});
   ASSERT_TRUE(driver.Send(estop_t::RELEASED));
-  sag.utime = 41000;
-  PublishRaw(*bus_, ch::kSagCommand, sag);
-  Pump();
+  SendHomePosture(41000);
   for (int k = 42; k <= 60; ++k) {
     PublishRaw(*bus_, ch::kRobotState, State(k * 1000));
     Pump();

@@ -11,14 +11,19 @@
 namespace quadsag::supervisor {
 namespace {
 
+// The project's SAG tree looking for a ball (null with *error if it cannot be made).
+std::unique_ptr<behavior::sag::SagSupervisor> BallTree(std::string* error) {
+  behavior::sag::SagOptions options;
+  options.target_class = "ball";
+  return behavior::sag::SagSupervisor::CreateFromFile(
+      options, QUADSAG_SOURCE_DIR "/configs/trees/sag.xml", error);
+}
+
 TEST(SupervisorNodeTest, TicksAtFiftyHertzOfRobotTimeAndPublishes) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);
   ASSERT_NE(bus, nullptr) << error;
-  behavior::sag::SagOptions options;
-  options.target_class = "ball";
-  auto sag = behavior::sag::SagSupervisor::CreateFromFile(
-      options, QUADSAG_SOURCE_DIR "/configs/trees/sag.xml", &error);
+  auto sag = BallTree(&error);
   ASSERT_NE(sag, nullptr) << error;
   SupervisorNode node(*bus, std::move(sag));
   bus::Subscriber<sag_command_t> commands(*bus, bus::channels::kSagCommand);
@@ -50,17 +55,14 @@ TEST(SupervisorNodeTest, AnEstopStopsTheMissionAndAReleaseStartsItOver) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);
   ASSERT_NE(bus, nullptr) << error;
-  behavior::sag::SagOptions options;
-  options.target_class = "ball";
-  const std::string tree = QUADSAG_SOURCE_DIR "/configs/trees/sag.xml";
-  auto sag = behavior::sag::SagSupervisor::CreateFromFile(options, tree, &error);
+  auto sag = BallTree(&error);
   ASSERT_NE(sag, nullptr) << error;
   SupervisorNode node(*bus, std::move(sag));
   int made = 0;
   node.SetRestartFactory([&] {
     ++made;
     std::string why;
-    return behavior::sag::SagSupervisor::CreateFromFile(options, tree, &why);
+    return BallTree(&why);
   });
   bus::Estop op(*bus, bus::EstopRole::kNode, "operator");
   bus::Estop driver(*bus, bus::EstopRole::kDriver, "sim");
@@ -86,7 +88,7 @@ TEST(SupervisorNodeTest, AnEstopStopsTheMissionAndAReleaseStartsItOver) {
   EXPECT_TRUE(node.estop_engaged());
   EXPECT_EQ(node.sag().tree().tick_count(), ticks_before);  // not ticked
   EXPECT_EQ(node.ticks(), 10);                              // but answered at 50 Hz
-  EXPECT_EQ(commands.latest().utime, 1'180'000);  // the latest 50 Hz tick
+  EXPECT_EQ(commands.latest().utime, 1'180'000);            // the latest 50 Hz tick
   EXPECT_EQ(commands.latest().arm_units, 0);
   EXPECT_EQ(commands.latest().base_units, 0);
   EXPECT_EQ(status.latest().phase, "estop");

@@ -177,28 +177,32 @@ class Checker {
     if (arm_pub_.Publish(a) && count) arm_.OnCommandSent(s.utime);
   }
 
+  enum class EstopPhase { kIdle, kCommanding, kEngaged, kReset, kDone };
+  // Sends ENGAGE or RESET at robot time `utime`, tells the observer, and moves to `next`.
+  void SendEstop(int8_t command, int64_t utime, EstopPhase next) {
+    estop_bus_.Send(command, "driver-check");
+    if (command == estop_t::ENGAGE)
+      estop_.OnEngageSent(utime);
+    else
+      estop_.OnResetSent(utime);
+    phase_start_utime_ = utime;
+    estop_phase_ = next;
+  }
+
   // The E-stop phase, on robot time: 0.2 s commanded, ENGAGE, 0.3 s latched, RESET, RELEASED.
   void StepEstop(const robot_state_t& s) {
     if (phase_start_utime_ < 0) phase_start_utime_ = s.utime;
     estop_.OnMode(s.utime, s.leg_mode, s.arm_mode);
-    const bool commanded = s.leg_mode == robot_state_t::MODE_COMMANDED &&
-                           s.arm_mode == robot_state_t::MODE_COMMANDED;
+    const bool commanded =
+        s.leg_mode == robot_state_t::MODE_COMMANDED && s.arm_mode == robot_state_t::MODE_COMMANDED;
     switch (estop_phase_) {
       case EstopPhase::kCommanding:
-        if (commanded && s.utime - phase_start_utime_ >= 200'000) {
-          estop_bus_.Send(estop_t::ENGAGE, "driver-check");
-          estop_.OnEngageSent(s.utime);
-          phase_start_utime_ = s.utime;
-          estop_phase_ = EstopPhase::kEngaged;
-        }
+        if (commanded && s.utime - phase_start_utime_ >= 200'000)
+          SendEstop(estop_t::ENGAGE, s.utime, EstopPhase::kEngaged);
         break;
       case EstopPhase::kEngaged:
-        if (s.utime - phase_start_utime_ >= 300'000) {
-          estop_bus_.Send(estop_t::RESET, "driver-check");
-          estop_.OnResetSent(s.utime);
-          phase_start_utime_ = s.utime;
-          estop_phase_ = EstopPhase::kReset;
-        }
+        if (s.utime - phase_start_utime_ >= 300'000)
+          SendEstop(estop_t::RESET, s.utime, EstopPhase::kReset);
         break;
       case EstopPhase::kReset:
         if (estop_.released_seen() || s.utime - phase_start_utime_ >= 1'000'000)
@@ -241,7 +245,6 @@ class Checker {
   EstopObserver estop_;
   bus::Estop estop_bus_;  // sends ENGAGE / RESET as "driver-check"
   bus::Subscriber<estop_t> estop_seen_;
-  enum class EstopPhase { kIdle, kCommanding, kEngaged, kReset, kDone };
   EstopPhase estop_phase_ = EstopPhase::kIdle;
   int64_t phase_start_utime_ = -1;
   bus::Publisher<leg_command_t> leg_pub_;
