@@ -2,8 +2,8 @@
 # quadsag_launch tool and a heartbeat stand-in process for tests and the pre-simulator demo.
 quadsag_add_library(launcher
   SOURCES src/graph.cpp src/backoff.cpp src/launcher.cpp src/isolation.cpp
-  PUBLIC_DEPS quadsag::config
-  PRIVATE_DEPS quadsag::lcmtypes quadsag::bus)
+  PUBLIC_DEPS quadsag::config quadsag::bus
+  PRIVATE_DEPS quadsag::lcmtypes)
 
 quadsag_add_executable(quadsag_launch SOURCES main.cpp DEPS quadsag::launcher quadsag::bus)
 quadsag_add_executable(quadsag_heartbeat_node SOURCES heartbeat_node.cpp DEPS quadsag::bus)

@@ -181,6 +181,17 @@ bool WriteNewBusKey(const std::string& path, std::string* error) {
   return true;
 }
 
+std::string GitCheckoutHolding(const std::string& path) {
+  std::string dir = path;
+  while (true) {
+    const auto slash = dir.find_last_of('/');
+    if (slash == std::string::npos) return "";
+    dir.resize(slash);
+    if (dir.empty()) return "";
+    if (access((dir + "/.git").c_str(), F_OK) == 0) return dir;
+  }
+}
+
 int64_t WallClockUs() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);

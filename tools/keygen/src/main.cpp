@@ -22,17 +22,6 @@ file to every machine of the robot.
 exit status: 0 written, 2 bad usage or the file cannot be written.
 )";
 
-// The git checkout that holds `dir`, or "" (walks up looking for .git).
-std::string CheckoutOf(std::string dir) {
-  while (!dir.empty()) {
-    if (access((dir + "/.git").c_str(), F_OK) == 0) return dir;
-    const auto slash = dir.find_last_of('/');
-    if (slash == std::string::npos || slash == 0) break;
-    dir.resize(slash);
-  }
-  return "";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,7 +43,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "quadsag_keygen: no folder '%s' for the key\n", dir.c_str());
     return 2;
   }
-  if (const std::string repo = CheckoutOf(real_dir); !repo.empty()) {
+  if (const std::string repo = quadsag::bus::GitCheckoutHolding(std::string(real_dir) + "/key");
+      !repo.empty()) {
     std::fprintf(stderr,
                  "quadsag_keygen: '%s' is inside the git checkout %s: keep keys outside the "
                  "repository (e.g. ~/.config/quadsag/bus.key)\n",

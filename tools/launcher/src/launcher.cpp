@@ -824,9 +824,10 @@ std::string ResolveLcmUrl(const std::string& flag, const char* env, const std::s
 }
 
 bool ResolveBusKeyFile(const std::string& flag, const char* env, const std::string& graph,
-                       std::string* resolved, std::string* error) {
+                       std::string* resolved, std::string* error, std::optional<bus::BusKey>* key) {
   std::string path = !flag.empty() ? flag : (env != nullptr && *env != '\0') ? env : graph;
   resolved->clear();
+  if (key != nullptr) key->reset();
   if (path.empty()) return true;
   if (path.rfind("~/", 0) == 0) {
     const char* home = std::getenv("HOME");
@@ -841,17 +842,15 @@ bool ResolveBusKeyFile(const std::string& flag, const char* env, const std::stri
     *error = "bus key file '" + path + "': " + std::strerror(errno);
     return false;
   }
-  char cwd[PATH_MAX];
-  if (getcwd(cwd, sizeof cwd) != nullptr &&
-      access((std::string(cwd) + "/.git").c_str(), F_OK) == 0 &&
-      std::string(real).rfind(std::string(cwd) + "/", 0) == 0) {
-    *error = "bus key file '" + std::string(real) + "' is inside the git checkout " + cwd +
+  if (const std::string repo = bus::GitCheckoutHolding(real); !repo.empty()) {
+    *error = "bus key file '" + std::string(real) + "' is inside the git checkout " + repo +
              ": keep keys outside the repository";
     return false;
   }
-  bus::BusKey key{};
-  if (!bus::LoadBusKey(real, &key, error)) return false;
+  bus::BusKey loaded{};
+  if (!bus::LoadBusKey(real, &loaded, error)) return false;
   *resolved = real;
+  if (key != nullptr) *key = loaded;
   return true;
 }
 

@@ -446,17 +446,12 @@ int Run(const RunOptions& opt) {
   }
   // The launcher resolves the key the same way; the runner needs it to check what it judges by.
   std::string key_file;
+  std::optional<bus::BusKey> key;
   if (!launcher::ResolveBusKeyFile(opt.key_file, std::getenv(bus::kBusKeyFileEnv),
-                                   graph.bus_key_file, &key_file, &error)) {
+                                   graph.bus_key_file, &key_file, &error, &key)) {
     rec.reason = "authenticated bus: " + error;
     std::fprintf(stderr, "quadsag_run: %s\n", rec.reason.c_str());
     return emit(2);
-  }
-  std::optional<bus::BusKey> key;
-  if (!key_file.empty()) {
-    bus::BusKey k{};
-    bus::LoadBusKey(key_file, &k, &error);  // checked by ResolveBusKeyFile
-    key = k;
   }
   // The operator's E-stop RESET is signed on a keyed bus; nothing else the injector sends is.
   bus::BusAuth operator_auth(bus::MakeSourceId("sag run"), key);

@@ -286,16 +286,11 @@ int SoakMain(const std::vector<std::string>& args, const SoakContext& ctx) {
     return 2;
   }
   std::string key_file;
+  std::optional<bus::BusKey> key;
   if (!launcher::ResolveBusKeyFile(opt.key_file, std::getenv(bus::kBusKeyFileEnv),
-                                   graph.bus_key_file, &key_file, &error)) {
+                                   graph.bus_key_file, &key_file, &error, &key)) {
     std::fprintf(stderr, "quadsag_run soak: authenticated bus: %s\n", error.c_str());
     return 2;
-  }
-  std::optional<bus::BusKey> key;
-  if (!key_file.empty()) {
-    bus::BusKey k{};
-    bus::LoadBusKey(key_file, &k, &error);
-    key = k;
   }
   std::string out = opt.out;
   if (out.empty()) {

@@ -60,6 +60,9 @@ bool ParseBusKey(std::string_view text, BusKey* key, std::string* error);
 bool LoadBusKey(const std::string& path, BusKey* key, std::string* error);
 // Writes a new random key to `path` with mode 0600; refuses to overwrite an existing file.
 bool WriteNewBusKey(const std::string& path, std::string* error);
+// The git checkout (a folder with .git) that holds `path`, walking up from its folder; "" if
+// none. A key must never be where it can be committed (keygen and the launcher refuse it).
+std::string GitCheckoutHolding(const std::string& path);
 
 int64_t WallClockUs();
 

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "quadsag/bus/auth.hpp"
 #include "quadsag/launcher/graph.hpp"
 
 namespace quadsag::launcher {
@@ -37,10 +38,12 @@ std::string ResolveLcmUrl(const std::string& flag, const char* env, const std::s
 
 // The key file of the graph's bus: --key, else $QUADSAG_BUS_KEY_FILE, else the graph's
 // bus_key_file; `~/` expanded, made absolute, and loaded once so that a bad key fails here with
-// its reason (false, *error) rather than in every process. A key inside the git checkout the
-// launcher runs from is refused: it must never be committed. Empty everywhere: an open bus.
+// its reason (false, *error) rather than in every process; the key in *key (if not null). A
+// key inside a git checkout is refused: it must never be committed. Empty everywhere: an open
+// bus (*resolved empty, *key empty).
 bool ResolveBusKeyFile(const std::string& flag, const char* env, const std::string& graph,
-                       std::string* resolved, std::string* error);
+                       std::string* resolved, std::string* error,
+                       std::optional<bus::BusKey>* key = nullptr);
 
 // Forces ttl=0 on a udpm:// URL (other providers are returned unchanged).
 std::string WithTtlZero(const std::string& url);
