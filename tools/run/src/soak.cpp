@@ -41,8 +41,8 @@ namespace fs = std::filesystem;
 namespace quadsag::run {
 
 bool IsErrorCounter(const std::string& name) {
-  static const char* kSuffixes[] = {".rejected", ".decode_errors", ".send_errors",
-                                    ".unauthenticated", ".replayed"};
+  // Besides these, any "...error..." (decode_errors, send_errors, control_errors) or timeout.
+  static const char* kSuffixes[] = {".rejected", ".unauthenticated", ".replayed"};
   for (const char* s : kSuffixes) {
     const std::size_t n = std::strlen(s);
     if (name.size() > n && name.compare(name.size() - n, n, s) == 0) return true;

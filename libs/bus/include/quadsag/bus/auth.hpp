@@ -67,7 +67,7 @@ std::string GitCheckoutHolding(const std::string& path);
 int64_t WallClockUs();
 
 // The sender's side: one per process (Bus owns it). Thread-safe: the sequence is atomic and
-// every Publisher keeps its own MAC state (Signer).
+// every Publisher keeps its own MAC state (a Mac).
 class BusAuth {
  public:
   BusAuth(uint32_t source, std::optional<BusKey> key);
@@ -75,9 +75,6 @@ class BusAuth {
   bool keyed() const { return key_.has_value(); }
   uint32_t source() const { return source_; }
   const std::optional<BusKey>& key() const { return key_; }
-  std::size_t trailer_bytes() const {
-    return keyed() ? kSignedTrailerBytes : kUnsignedTrailerBytes;
-  }
   // The next sequence number: strictly increasing, and the wall clock in microseconds whenever
   // the clock is ahead of the last one (so a restarted sender continues above its old numbers).
   uint64_t NextSequence();
@@ -109,8 +106,8 @@ class Mac {
 };
 
 // Appends the trailer to the message in buffer[0, payload_size); `buffer` must hold
-// payload_size + auth.trailer_bytes(). Returns the datagram's size, or 0 (with *why) when the
-// MAC could not be computed. `mac` is null on an unkeyed bus.
+// payload_size + kSignedTrailerBytes (the larger trailer). Returns the datagram's size, or 0 (with
+// *why) when the MAC could not be computed. `mac` is null on an unkeyed bus.
 std::size_t Seal(BusAuth& auth, Mac* mac, std::string_view channel, uint8_t* buffer,
                  std::size_t payload_size, std::string* why);
 
@@ -167,7 +164,6 @@ class RawGate {
   // True when the datagram may be decoded; *payload_size is then the LCM message's size.
   bool Pass(const std::string& channel, const void* data, std::size_t size,
             std::size_t* payload_size, std::string* why = nullptr);
-  bool keyed() const { return key_.has_value(); }
   int64_t refused() const { return refused_; }
 
  private:
