@@ -600,7 +600,7 @@ void SimNode::Run(double sim_seconds) {
   bus::WallClockRate rate(1000.0);
   while (!s.stop && s.world->time_us() < end_us) {
     s.bus.HandleAvailable();
-    s.ServiceEstop();  // also while paused
+    if (s.paused) s.ServiceEstop();  // each step services it (StepOnce); a paused sim here
     const int64_t target = bus::WallClockRate::NowMonotonicUs() - start_wall - wall_offset;
     int steps = 0;
     while (!s.paused && s.world->time_us() < target && steps < 20) {
