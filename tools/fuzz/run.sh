@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of tests/fuzz with clang (-DQUADSAG_FUZZ=ON, ASan+UBSan) and runs
-# each for N seconds:  tools/fuzz/run.sh [--seconds N] [--list] [TARGET...]
+# each for N seconds:  tools/fuzz/run.sh [--seconds N] [--seed S] [--list] [TARGET...]
+# --seed S (S > 0) makes libFuzzer's mutations repeat from run to run (CI); default random.
 # Build folder: $QUADSAG_FUZZ_BUILD_DIR, else $QUADSAG_BUILD_DIR-fuzz, else <repo>/build-fuzz.
 # Per target it prints the executions and whether it crashed; a crashing input is kept in the run
 # folder (<build>/runs/fuzz-<time>/<target>/crash-*). Exit 1 when any target crashed.
@@ -16,17 +17,20 @@ else
 fi
 all_targets=(messages lcm_schema lcm_decode scenario graph config tree_xml log)
 seconds=60
+seed=0
 targets=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --seconds) seconds="${2:?--seconds needs a number}"; shift 2 ;;
+    --seed) seed="${2:?--seed needs a number}"; shift 2 ;;
     --list) printf '%s\n' "${all_targets[@]}"; exit 0 ;;
-    -h | --help) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz: unknown flag $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -gt 0 ]] || { echo "fuzz: --seconds N, N > 0" >&2; exit 2; }
+[[ "$seed" =~ ^[0-9]+$ ]] || { echo "fuzz: --seed S, S >= 0 (0: random)" >&2; exit 2; }
 [[ ${#targets[@]} -gt 0 ]] || targets=("${all_targets[@]}")
 for t in "${targets[@]}"; do
   [[ " ${all_targets[*]} " == *" $t "* ]] || { echo "fuzz: no target '$t' (--list)" >&2; exit 2; }
@@ -61,7 +65,7 @@ extra_seeds() {
   esac
 }
 
-echo "fuzz: ${#targets[@]} target(s), ${seconds} s each; run folder $run"
+echo "fuzz: ${#targets[@]} target(s), ${seconds} s each, seed ${seed/#0/random}; run folder $run"
 printf '%-12s %12s %10s %8s  %s\n' target executions exec/s corpus result
 crashed=0
 for t in "${targets[@]}"; do
@@ -73,7 +77,7 @@ for t in "${targets[@]}"; do
   [[ -d "$repo/tests/fuzz/corpus/$t" ]] && dirs=("$repo/tests/fuzz/corpus/$t" "${dirs[@]}")
   status=0
   # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: so is 2 GB.
-  "$build/bin/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$build/bin/fuzz_$t" -max_total_time="$seconds" -seed="$seed" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$out/" "$out/corpus" "${dirs[@]}" \
     >"$out/fuzz.log" 2>&1 || status=$?
   execs="$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$out/fuzz.log" | grep -oE '[0-9]+$' |

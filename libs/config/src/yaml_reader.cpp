@@ -154,7 +154,16 @@ bool FindDuplicateKey(const YAML::Node& n, const std::string& name, int depth, i
   }
   std::map<std::string, int> first_line;
   for (const auto& kv : n) {
-    if (kv.first.IsScalar()) {
+    // A key is a plain word: `? [a, b]` (a sequence or mapping key) or `~` (a null key) names
+    // nothing a config reads, and the readers compare keys as text.
+    if (!kv.first.IsScalar()) {
+      if (error)
+        *error = name + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
+                 std::to_string(kv.first.Mark().column + 1) +
+                 ": a mapping key must be a plain word, got " + Describe(kv.first);
+      return true;
+    }
+    {
       const auto [it, inserted] = first_line.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
       if (!inserted) {
         if (error)

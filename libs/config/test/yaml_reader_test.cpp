@@ -183,6 +183,19 @@ TEST(YamlReader, DuplicateKeysAreAnError) {
   EXPECT_EQ(error, "list.yaml:2:12: duplicate key 'x' (first at line 2)");
 }
 
+// Found by fuzz_graph in CI: a key that is not a plain word (`? [a]`, `? {a: 1}`, `~`) threw
+// yaml-cpp's TypedBadConversion out of the unknown-key check and aborted the loader.
+TEST(YamlReader, KeysThatAreNotPlainWordsAreAnError) {
+  EXPECT_EQ(Error("name: a\n? [x, y]\n: 1\n"),
+            "ctrl.yaml:2:3: a mapping key must be a plain word, got a sequence");
+  EXPECT_EQ(Error("name: a\ngains: {? {kp: 1}: 2}\n"),
+            "ctrl.yaml:2:11: a mapping key must be a plain word, got a mapping");
+  EXPECT_EQ(Error("name: a\n~: 1\n"),
+            "ctrl.yaml:2:1: a mapping key must be a plain word, got nothing");
+  // An explicit key with nothing after the `?` (the fuzzer's input): yaml-cpp makes it a mapping.
+  EXPECT_EQ(Error("?\n:\n"), "ctrl.yaml:2:1: a mapping key must be a plain word, got a mapping");
+}
+
 TEST(YamlReader, FilesOverTheSizeLimitAreRefusedAtOnce) {
   char path[] = "/tmp/quadsag-config-test-XXXXXX";
   const int fd = mkstemp(path);

@@ -245,6 +245,10 @@ bool LoadYamlNode(const YAML::Node& node, const std::string& name, T* out, std::
   } catch (const ConfigError& e) {
     if (error) *error = e.what();
     return false;
+  } catch (const YAML::Exception& e) {
+    // The readers check a node's kind before converting it; this is the net under that rule.
+    if (error) *error = name + ": " + e.what();
+    return false;
   }
 }
 
