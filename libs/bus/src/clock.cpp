@@ -3,8 +3,6 @@
 namespace quadsag::bus {
 namespace {
 
-constexpr int kConsistentToJump = 3;
-
 // |a - b| without overflow (a and b may be anything, INT64_MAX included).
 uint64_t Distance(int64_t a, int64_t b) {
   return a >= b ? static_cast<uint64_t>(a) - static_cast<uint64_t>(b)
@@ -42,15 +40,24 @@ bool RobotClock::Offer(int64_t utime, std::string* why) {
     }
     return true;
   }
+  // The same stamp again neither continues a chain nor breaks it: a second subscriber of the
+  // channel in the process offers each stamp once more (a restart was never taken then).
+  if (candidate_count_ > 0 && utime == candidate_us_) {
+    ++rejected_;
+    Explain(utime, why);
+    return false;
+  }
   if (candidate_count_ > 0 && utime > candidate_us_ && Near(utime, candidate_us_)) {
     ++candidate_count_;
   } else {
     candidate_count_ = 1;
   }
   candidate_us_ = utime;
-  if (candidate_count_ >= kConsistentToJump) {
+  if (candidate_count_ >= kClockRestartStamps) {
     // Back to near zero: the driver restarted its clock (RESET, LOAD_SCENARIO); else a jump.
-    ++(utime < now_us_ && utime <= kConsistentToJump * tolerance_us_ ? restarts_ : jumps_);
+    ++(utime < now_us_ && utime <= kClockRestartStamps * tolerance_us_ ? restarts_ : jumps_);
+    previous_us_ = now_us_;
+    restarted_at_us_ = utime;
     now_us_ = utime;
     candidate_count_ = 0;
     return true;

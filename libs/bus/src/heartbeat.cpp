@@ -36,7 +36,7 @@ HeartbeatPublisher::HeartbeatPublisher(Bus& bus, std::string process, double rat
 void HeartbeatPublisher::Track(const CountedChannel& channel) {
   static constexpr const char* kSuffixes[] = {"messages",    "rejected",        "decode_errors",
                                               "send_errors", "unauthenticated", "replayed",
-                                              "publishers"};
+                                              "publishers",  "restart_drops"};
   channels_.push_back({&channel, msg_.num_counters});
   for (const char* s : kSuffixes) {
     msg_.counter_names.push_back(channel.channel() + "." + s);
@@ -69,6 +69,7 @@ void HeartbeatPublisher::Fill(int64_t robot_utime) {
     msg_.counter_values[e.first_index + 4] = static_cast<int64_t>(c.unauthenticated);
     msg_.counter_values[e.first_index + 5] = static_cast<int64_t>(c.replayed);
     msg_.counter_values[e.first_index + 6] = static_cast<int64_t>(c.publishers);
+    msg_.counter_values[e.first_index + 7] = static_cast<int64_t>(c.restart_drops);
   }
   for (const auto& [index, value] : counters_) msg_.counter_values[index] = *value;
   if (loop_ != nullptr) {

@@ -85,6 +85,23 @@ TEST(RobotClock, RestartAtZeroAndAConsistentJumpAreAccepted) {
   EXPECT_EQ(forged.now_us(), 2'002'000);
 }
 
+// Two subscribers of ROBOT_STATE in one process offer every stamp twice: a restart is still
+// taken on the third state (the repeat broke the chain, and the restart was never taken).
+TEST(RobotClock, EachStampOfferedTwiceStillRestarts) {
+  RobotClock clock;
+  std::string why;
+  ASSERT_TRUE(clock.Offer(30'000'000, &why));
+  for (int64_t t : {int64_t{0}, int64_t{1000}}) {
+    EXPECT_FALSE(clock.Offer(t, &why));
+    EXPECT_FALSE(clock.Offer(t, &why));
+  }
+  EXPECT_TRUE(clock.Offer(2000, &why));
+  EXPECT_TRUE(clock.Offer(2000, &why));
+  EXPECT_EQ(clock.restarts(), 1);
+  EXPECT_EQ(clock.previous_us(), 30'000'000);
+  EXPECT_EQ(clock.restarted_at_us(), 2000);
+}
+
 TEST(RobotClock, AStampBehindTheClockNeverMovesItBack) {
   RobotClock clock;
   std::string why;
@@ -198,6 +215,76 @@ TEST(RobotClock, OtherInputsOutsideTheClockWindowAreRefused) {
   bus->HandleAvailable();
   EXPECT_EQ(replies.counters().messages, 1u);
   EXPECT_EQ(replies.counters().rejected, 1u);
+}
+
+// A clock restart (the simulator's RESET) explains some refused stamps: messages stamped on the
+// old clock still in flight, and messages on the new clock that arrive before this process has
+// taken the restart. They are dropped as restart_drops, not rejected (a soak counted them as
+// errors at every reset); outside the restart they are rejects again.
+TEST(RobotClock, StampsARestartExplainsAreRestartDropsNotRejects) {
+  auto bus = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus, nullptr);
+  Subscriber<robot_state_t> states(*bus, "ROBOT_STATE");
+  Subscriber<detections_t> detections(*bus, "DETECTIONS");
+  Publisher<robot_state_t> state_pub(*bus, "ROBOT_STATE");
+  Publisher<detections_t> det_pub(*bus, "DETECTIONS");
+  const auto publish = [&](auto& pub, auto m, int64_t t) {
+    m.utime = t;
+    ASSERT_TRUE(pub.Publish(m));
+    bus->HandleAvailable();
+  };
+  publish(state_pub, samples::RobotState(), 20'000'000);
+  // A state of the new clock: refused (the clock takes the third), so a detection of the new
+  // clock is one this process is part way through taking.
+  publish(state_pub, samples::RobotState(), 0);
+  publish(det_pub, samples::Detections(), 500);
+  EXPECT_EQ(detections.counters().restart_drops, 1u);
+  EXPECT_EQ(detections.counters().rejected, 0u);
+  publish(state_pub, samples::RobotState(), 1000);
+  publish(state_pub, samples::RobotState(), 2000);
+  ASSERT_EQ(bus->clock().restarts(), 1);
+  // Stamped on the old clock, still in flight: a restart drop; far from both clocks: a reject.
+  publish(det_pub, samples::Detections(), 19'990'000);
+  publish(det_pub, samples::Detections(), 500'000'000);
+  EXPECT_EQ(detections.counters().restart_drops, 2u);
+  EXPECT_EQ(detections.counters().rejected, 1u);
+  // A second after the restart the old clock's stamps are rejects again.
+  publish(state_pub, samples::RobotState(), 600'000);
+  publish(state_pub, samples::RobotState(), 1'100'000);
+  ASSERT_EQ(bus->clock().now_us(), 1'100'000);
+  publish(det_pub, samples::Detections(), 19'990'000);
+  EXPECT_EQ(detections.counters().restart_drops, 2u);
+  EXPECT_EQ(detections.counters().rejected, 2u);
+  EXPECT_EQ(detections.counters().messages, 0u);
+}
+
+// The simulator restarts its own clock on RESET and says so: commands stamped on the old
+// clock are restart drops for the clock's next tolerance.
+TEST(RobotClock, ANotedRestartOfTheOwnClockMakesOldCommandsRestartDrops) {
+  auto bus = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus, nullptr);
+  int64_t now = 20'000'000;
+  Subscriber<leg_command_t> sub(*bus, "LEG_COMMAND");
+  sub.RejectStampsOutside([&] { return now; }, kDefaultClockToleranceUs, 0);
+  Publisher<leg_command_t> pub(*bus, "LEG_COMMAND");
+  const auto publish = [&](int64_t t) {
+    leg_command_t m = samples::LegCommand();
+    m.utime = t;
+    ASSERT_TRUE(pub.Publish(m));
+    bus->HandleAvailable();
+  };
+  now = 0;
+  sub.NoteClockRestart(20'000'000, 0, kDefaultClockToleranceUs);
+  publish(19'999'000);
+  publish(400'000'000);
+  EXPECT_EQ(sub.counters().restart_drops, 1u);
+  EXPECT_EQ(sub.counters().rejected, 1u);
+  now = 1'500'000;
+  publish(19'999'000);
+  EXPECT_EQ(sub.counters().restart_drops, 1u);
+  EXPECT_EQ(sub.counters().rejected, 2u);
+  publish(1'500'000);
+  EXPECT_EQ(sub.counters().messages, 1u);
 }
 
 // A memq bus with a ROBOT_STATE publisher and a subscriber recording the stamps it takes.

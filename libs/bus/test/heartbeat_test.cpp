@@ -46,7 +46,7 @@ TEST(Heartbeat, CarriesStateLoopStatisticsAndDropCounters) {
   EXPECT_EQ(m.ticks, 2);
   EXPECT_DOUBLE_EQ(m.period_mean_us, 4000);
   EXPECT_DOUBLE_EQ(m.compute_max_us, 30);
-  ASSERT_EQ(m.num_counters, 9);
+  ASSERT_EQ(m.num_counters, 10);
   // First, the process's sender id (what a second-publisher warning names).
   EXPECT_EQ(m.counter_names[0], "bus.source_id");
   EXPECT_EQ(m.counter_values[0], int64_t{bus->auth().source()});
@@ -58,8 +58,9 @@ TEST(Heartbeat, CarriesStateLoopStatisticsAndDropCounters) {
   EXPECT_EQ(m.counter_names[6], "ROBOT_STATE.replayed");
   EXPECT_EQ(m.counter_names[7], "ROBOT_STATE.publishers");
   EXPECT_EQ(m.counter_values[7], 0);
-  EXPECT_EQ(m.counter_names[8], "lockstep_timeouts");
-  EXPECT_EQ(m.counter_values[8], 7);
+  EXPECT_EQ(m.counter_names[8], "ROBOT_STATE.restart_drops");
+  EXPECT_EQ(m.counter_names[9], "lockstep_timeouts");
+  EXPECT_EQ(m.counter_values[9], 7);
   EXPECT_TRUE(hb.Update(2, /*force=*/true));
 }
 

@@ -144,6 +144,12 @@ struct SimNode::Impl {
   std::vector<ParticipantState> participants;
   int64_t pending_grasp_request = -1;
   int64_t last_frame_utime = -1;
+  // After a reload: states and frames of the new clock that no process can answer yet, and
+  // whether the latest published one can be (NoteClockRestart).
+  int unanswerable_states = 0;
+  int unanswerable_frames = 0;
+  bool state_answerable = true;
+  bool frame_answerable = true;
   int64_t next_frame_us = 0;
   int64_t next_truth_us = 0;
   bool paused = false;
@@ -250,7 +256,9 @@ struct SimNode::Impl {
 
   bool Load(const scenario::Scenario& s, std::string* error) {
     const sim::SceneSpec spec = SceneFromScenario(s);
+    const int64_t old_time_us = world->time_us();
     if (!world->Load(spec, error)) return false;
+    if (counters.scenario_loads > 0) NoteClockRestart(old_time_us);
     scenario = s;
     BuildRenderScene();
     next_frame_us = 0;
@@ -265,6 +273,22 @@ struct SimNode::Impl {
     }
     ++counters.scenario_loads;
     return true;
+  }
+
+  // A reload restarts the robot clock at 0 (sim/DRIVER_CONTRACT.md, "Clock"). Commands stamped
+  // before it are still in flight, and every process refuses the first kClockRestartStamps - 1
+  // states and frames of the new clock (quadsag/bus/clock.hpp), so it cannot answer them:
+  // lockstep does not wait for those (it timed out on each, about 4 per reset in a soak), and
+  // the old commands are restart_drops, not rejects.
+  void NoteClockRestart(int64_t old_time_us) {
+    const int64_t t = world->time_us();
+    const int64_t tolerance = bus::kDefaultClockToleranceUs;
+    if (leg_sub) leg_sub->NoteClockRestart(old_time_us, t, tolerance);
+    if (arm_sub) arm_sub->NoteClockRestart(old_time_us, t, tolerance);
+    if (sag_sub) sag_sub->NoteClockRestart(old_time_us, t, tolerance);
+    if (det_sub) det_sub->NoteClockRestart(old_time_us, t, tolerance);
+    unanswerable_states = unanswerable_frames = bus::kClockRestartStamps - 1;
+    state_answerable = frame_answerable = false;  // the last published ones were of the old clock
   }
 
   // Renders the wrist camera into `frame` (stamped with the current state time).
@@ -289,6 +313,8 @@ struct SimNode::Impl {
     if (camera_pub.Publish(frame)) {
       ++counters.frames;
       last_frame_utime = frame.utime;
+      frame_answerable = unanswerable_frames == 0;
+      if (unanswerable_frames > 0) --unanswerable_frames;
     }
   }
 
@@ -296,7 +322,10 @@ struct SimNode::Impl {
   void PublishOutputs() {
     const int64_t t = world->time_us();
     world->GetRobotState(&state);
-    if (counters.steps % options.state_decimation == 0) state_pub.Publish(state);
+    if (counters.steps % options.state_decimation == 0 && state_pub.Publish(state)) {
+      state_answerable = unanswerable_states == 0;
+      if (unanswerable_states > 0) --unanswerable_states;
+    }
     if (options.camera.enabled && t >= next_frame_us) {
       RenderFrame();
       next_frame_us += std::llround(1e6 / options.camera.fps);
@@ -315,9 +344,9 @@ struct SimNode::Impl {
       if (p.dropped || !p.heard) continue;
       if (p.config.on == "period") {
         const int64_t period = int64_t{p.config.period_ms} * 1000;
-        if (t % period == 0 && p.answered_utime < t) return true;
+        if (state_answerable && t % period == 0 && p.answered_utime < t) return true;
       } else if (p.config.on == "frame") {
-        if (last_frame_utime == t && p.answered_utime < t) return true;
+        if (frame_answerable && last_frame_utime == t && p.answered_utime < t) return true;
       } else if (p.config.on == "request") {
         if (pending_grasp_request >= 0 && p.answered_request < pending_grasp_request) return true;
       }
@@ -331,9 +360,10 @@ struct SimNode::Impl {
       if (p.dropped || !p.heard) continue;
       bool late = false;
       if (p.config.on == "period") {
-        late = t % (int64_t{p.config.period_ms} * 1000) == 0 && p.answered_utime < t;
+        late = state_answerable && t % (int64_t{p.config.period_ms} * 1000) == 0 &&
+               p.answered_utime < t;
       } else if (p.config.on == "frame") {
-        late = last_frame_utime == t && p.answered_utime < t;
+        late = frame_answerable && last_frame_utime == t && p.answered_utime < t;
       } else {
         late = pending_grasp_request >= 0 && p.answered_request < pending_grasp_request;
       }

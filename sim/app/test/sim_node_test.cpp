@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <map>
+#include <string>
+#include <thread>
 
 #include "quadsag/bus/channels.hpp"
 #include "quadsag/bus/estop.hpp"
@@ -294,6 +298,59 @@ TEST(SimNode, ObeysSimControlAndCountsBadCommands) {
   node->world().GetTruth(&truth);
   EXPECT_LT(node->world().time_us(), 5000);
   EXPECT_NEAR(truth.objects[0].p_W[0], 1.6, 1e-3);  // back to the scenario's start
+}
+
+// A RESET restarts the robot clock. Every process refuses the first two states of the new
+// clock (quadsag/bus/clock.hpp), so lockstep does not wait for their answers (a soak counted
+// about 4 timeouts per reset), and a command stamped on the old clock, still in flight, is a
+// restart drop, not a reject.
+TEST(SimNode, ALockstepResetWaitsForNoAnswerTheClockRestartRefuses) {
+  std::string error;
+  auto bus = bus::Bus::Open("memq://", &error);
+  SimNodeOptions o = Options();
+  o.participants = {{"trunk_controller", "LEG_COMMAND", "period", 4},
+                    {"arm_controller", "ARM_COMMAND", "period", 1}};
+  o.camera.enabled = false;
+  o.lockstep_start_timeout_s = 0;
+  o.lockstep_timeout_s = 0.02;
+  auto node = SimNode::Create(*bus, Robot(), o, &error);
+  ASSERT_NE(node, nullptr) << error;
+  ASSERT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/bottle_ground.yaml",
+                                     std::nullopt, &error));
+  HoldController controller(*bus, node->world().model());
+  bus::Publisher<sim_control_t> control(*bus, bus::channels::kSimControl);
+  bus::Publisher<arm_command_t> stale_arm(*bus, bus::channels::kArmCommand);
+  std::map<std::string, int64_t> counters;
+  bus::Subscriber<heartbeat_t> beats(*bus, bus::channels::kHeartbeat, 50,
+                                     [&](const heartbeat_t& h) {
+                                       for (int i = 0; i < h.num_counters; ++i)
+                                         counters[h.counter_names[i]] = h.counter_values[i];
+                                     });
+  node->Run(1.2);  // a reset more than the clock tolerance (1 s) on: a restart, not a step back
+  ASSERT_EQ(node->counters().lockstep_timeouts, 0);
+  const int64_t old_time = node->world().time_us();
+  sim_control_t c{};
+  c.quat_W[0] = 1;
+  c.command = sim_control_t::RESET;
+  ASSERT_TRUE(control.Publish(c));
+  arm_command_t late{};  // the arm controller's answer to the last state before the reset
+  late.utime = old_time;
+  ASSERT_TRUE(stale_arm.Publish(late));
+  node->StepLockstep();  // handles both
+  ASSERT_LT(node->world().time_us(), 5000);
+  node->Run(0.6);
+  // Heartbeats come at 2 Hz of wall time: wait for the next one.
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  node->StepLockstep();
+  bus->HandleAvailable();
+  EXPECT_EQ(node->counters().scenario_loads, 2);
+  EXPECT_EQ(node->counters().lockstep_timeouts, 0);
+  // The late answer, and the stand-in's answer to the old clock's last state (published in the
+  // step that handled the RESET).
+  EXPECT_EQ(counters["ARM_COMMAND.restart_drops"], 2);
+  EXPECT_EQ(counters["ARM_COMMAND.rejected"], 0);
+  EXPECT_EQ(counters["LEG_COMMAND.rejected"], 0);
+  EXPECT_EQ(counters["lockstep_timeouts"], 0);
 }
 
 TEST(SimNode, BadConfigurationsAreRejected) {

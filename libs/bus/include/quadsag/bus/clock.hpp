@@ -24,6 +24,9 @@
 namespace quadsag::bus {
 
 inline constexpr int64_t kDefaultClockToleranceUs = 1'000'000;
+// Consecutive consistent stamps a clock needs to take a restart or a jump: the first
+// kClockRestartStamps - 1 stamps of a restarted driver are refused by every process.
+inline constexpr int kClockRestartStamps = 3;
 
 class RobotClock {
  public:
@@ -35,6 +38,9 @@ class RobotClock {
   // True when `utime` of some other input is within the tolerance of the clock (always before
   // the clock is established); false with *why. Does not move the clock.
   bool Check(int64_t utime, std::string* why) const;
+  // True when `utime` is within the tolerance of stamps the clock refused but may take on the
+  // next ones (a restart or jump it is part way through taking).
+  bool Pending(int64_t utime) const { return candidate_count_ > 0 && Near(utime, candidate_us_); }
 
   bool established() const { return established_; }
   int64_t now_us() const { return now_us_; }
@@ -43,6 +49,9 @@ class RobotClock {
   int64_t rejected() const { return rejected_; }
   int64_t restarts() const { return restarts_; }
   int64_t jumps() const { return jumps_; }  // re-established after a consistent jump
+  // Around the latest restart or jump: the clock before it, and the stamp it was taken at.
+  int64_t previous_us() const { return previous_us_; }
+  int64_t restarted_at_us() const { return restarted_at_us_; }
 
  private:
   bool Near(int64_t a, int64_t b) const;
@@ -56,6 +65,8 @@ class RobotClock {
   int64_t rejected_ = 0;
   int64_t restarts_ = 0;
   int64_t jumps_ = 0;
+  int64_t previous_us_ = 0;
+  int64_t restarted_at_us_ = 0;
 };
 
 }  // namespace quadsag::bus

@@ -16,6 +16,10 @@ struct ChannelCounters {
   uint64_t unauthenticated = 0;
   uint64_t replayed = 0;
   uint64_t publishers = 0;
+  // Subscribers only: refused for a stamp a clock restart explains (the simulator's RESET):
+  // stamped before the restart and still in flight, or after one this process's clock has not
+  // taken yet (quadsag/bus/subscriber.hpp). Dropped like a reject, but not an error.
+  uint64_t restart_drops = 0;
 };
 
 // Anything whose counters a heartbeat can report.

@@ -88,6 +88,18 @@ class Subscriber final : public CountedChannel {
     clock_ahead_us_ = ahead_us;
   }
 
+  // The clock of RejectStampsOutside restarted, from `old_clock_us` to `new_clock_us` (the
+  // simulator's RESET): for the clock's next tolerance, stamps within the tolerance of
+  // `old_clock_us` come from before the restart (commands in flight, senders whose clocks have
+  // not restarted yet) and are counted as restart_drops, not rejected. A restart of the bus's
+  // robot clock is noted the same way without a call.
+  void NoteClockRestart(int64_t old_clock_us, int64_t new_clock_us, int64_t tolerance_us) {
+    stale_epoch_end_us_ = old_clock_us;
+    stale_epoch_until_us_ = new_clock_us + tolerance_us;
+    stale_epoch_tolerance_us_ = tolerance_us;
+    stale_epoch_ = true;
+  }
+
   const std::string& channel() const override { return channel_; }
   const ChannelCounters& counters() const override { return counters_; }
   const std::string& last_error() const override { return last_error_; }
@@ -170,22 +182,34 @@ class Subscriber final : public CountedChannel {
         detached_count_ = 0;
       }
     }
-    if (stamp_now_ && !StampInWindow(scratch_.utime, stamp_now_(), stamp_behind_us_,
-                                     stamp_ahead_us_, "the clock")) {
-      ++counters_.rejected;
-      return;
+    if (stamp_now_) {
+      const int64_t now = stamp_now_();
+      if (!StampInWindow(scratch_.utime, now, stamp_behind_us_, stamp_ahead_us_, "the clock")) {
+        ++(FromBeforeRestart(scratch_.utime, now) ? counters_.restart_drops : counters_.rejected);
+        return;
+      }
     }
     // Heartbeats may carry 0 (no state seen yet); SIM_CONTROL and ESTOP are not on the robot
     // clock (an E-stop must never be refused for its stamp).
     if constexpr (!std::is_same_v<Msg, robot_state_t> && !std::is_same_v<Msg, camera_frame_t> &&
                   !std::is_same_v<Msg, heartbeat_t> && !std::is_same_v<Msg, sim_control_t> &&
                   !std::is_same_v<Msg, estop_t>) {
-      if (!stamp_now_ && bus_.clock().established() &&
-          !StampInWindow(scratch_.utime, bus_.clock().now_us(),
-                         clock_behind_us_ < 0 ? bus_.clock().tolerance_us() : clock_behind_us_,
-                         clock_ahead_us_ < 0 ? bus_.clock().tolerance_us() : clock_ahead_us_,
+      const RobotClock& clock = bus_.clock();
+      if (!stamp_now_ && clock.established() &&
+          !StampInWindow(scratch_.utime, clock.now_us(),
+                         clock_behind_us_ < 0 ? clock.tolerance_us() : clock_behind_us_,
+                         clock_ahead_us_ < 0 ? clock.tolerance_us() : clock_ahead_us_,
                          "the robot clock")) {
-        ++counters_.rejected;
+        if (clock.restarts() + clock.jumps() != clock_resets_seen_) {
+          clock_resets_seen_ = clock.restarts() + clock.jumps();
+          NoteClockRestart(clock.previous_us(), clock.restarted_at_us(), clock.tolerance_us());
+        }
+        // Or stamped after a restart of the driver's clock that this process is part way through
+        // taking (its clock channel is slower than the sender's: CAMERA at 15 Hz, ROBOT_STATE at
+        // 1 kHz; the detector refused the supervisor's DETECTOR_TARGET at each reset).
+        ++(clock.Pending(scratch_.utime) || FromBeforeRestart(scratch_.utime, clock.now_us())
+               ? counters_.restart_drops
+               : counters_.rejected);
         return;
       }
     }
@@ -199,6 +223,21 @@ class Subscriber final : public CountedChannel {
     latest_receive_utime_ = rbuf->recv_utime;
     ++counters_.messages;
     if (callback_) callback_(latest_);
+  }
+
+  // A stamp within the tolerance of the clock's value before its latest restart, while the clock
+  // is within its tolerance after it.
+  bool FromBeforeRestart(int64_t utime, int64_t now) {
+    if (!stale_epoch_) return false;
+    if (now > stale_epoch_until_us_) {
+      stale_epoch_ = false;
+      return false;
+    }
+    const uint64_t d =
+        utime >= stale_epoch_end_us_
+            ? static_cast<uint64_t>(utime) - static_cast<uint64_t>(stale_epoch_end_us_)
+            : static_cast<uint64_t>(stale_epoch_end_us_) - static_cast<uint64_t>(utime);
+    return d <= static_cast<uint64_t>(stale_epoch_tolerance_us_);
   }
 
   bool StampInWindow(int64_t utime, int64_t now, int64_t behind_us, int64_t ahead_us,
@@ -238,6 +277,13 @@ class Subscriber final : public CountedChannel {
   static constexpr int kChainToAccept = 3;
   std::conditional_t<std::is_same_v<Msg, robot_state_t>, robot_state_t, char> detached_{};
   int detached_count_ = 0;
+  // A restart of the clock the stamps are judged by: the clock before it, and how long
+  // stamps near that value count as restart_drops (NoteClockRestart).
+  bool stale_epoch_ = false;
+  int64_t stale_epoch_end_us_ = 0;
+  int64_t stale_epoch_until_us_ = 0;
+  int64_t stale_epoch_tolerance_us_ = 0;
+  int64_t clock_resets_seen_ = 0;
   int64_t clock_behind_us_ = -1;  // < 0: the robot clock's tolerance
   int64_t clock_ahead_us_ = -1;
 };
