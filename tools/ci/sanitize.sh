@@ -23,7 +23,10 @@ steps=("$@")
 asan_targets=(behavior_allocation_test behavior_blackboard_test behavior_control_nodes_test
   behavior_decorator_nodes_test behavior_loader_errors_test behavior_sag_tree_test
   behavior_xml_test bus_test config_test lcmreflect_test supervisor_test scenario_test
-  launcher_graph_test hostile_subscriber_test replay_log_io_test)
+  launcher_graph_test hostile_subscriber_test replay_log_io_test quadsag_keygen)
+# The clang build also holds the fuzz targets: CTest replays their committed corpora under ASan.
+fuzz_targets=()
+for t in $("$repo/tools/fuzz/run.sh" --list); do fuzz_targets+=("fuzz_$t"); done
 tsan_targets=(bus_test launcher_graph_test launcher_integration_test quadsag_launch
   quadsag_heartbeat_node)
 # Script tests (missions, golden replays, packaging) need programs not built here; tests of
@@ -59,7 +62,7 @@ result=0
 for step in "${steps[@]}"; do
   case "$step" in
     asan) run_step asan "$clang_dir" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_C_COMPILER="$cc" \
-            -DQUADSAG_FUZZ=ON -- "${asan_targets[@]}" || result=1 ;;
+            -DQUADSAG_FUZZ=ON -- "${asan_targets[@]}" "${fuzz_targets[@]}" || result=1 ;;
     asan-gcc) run_step asan-gcc "$base-asan" -DQUADSAG_SANITIZE=ON \
                 -DQUADSAG_WERROR="${QUADSAG_WERROR:-OFF}" -- "${asan_targets[@]}" || result=1 ;;
     tsan) run_step tsan "$base-tsan" -DQUADSAG_SANITIZE=thread \
