@@ -21,7 +21,12 @@ joint_tolerance: 0.03
 joint_speed_tolerance: 0.1
 # Joint-space PD units go to the driver's joint PD (same law, implicit damping at 1 kHz).
 joint_pd_in_driver: true
-driver_damping: [2, 2, 2, 2, 0.3, 0.3, 0.2]   # implicit damping on Cartesian-controlled joints
+# Implicit damping on Cartesian-controlled joints, in the driver's 1 kHz loop with a fresh state.
+# Joint 7 (the light last link and the gripper) takes most of it there, not in the pose
+# impedance's rotation damping: that one acts through the controller's torque, a state and a
+# datagram late, and in real time (latency up to 7 ms) it drove joint 7 into a ±9 N m limit
+# cycle at about 25 Hz that spun the wrist and threw the lifted bottle (3 of 5 runs).
+driver_damping: [2, 2, 2, 2, 0.3, 0.3, 0.5]
 
 # ---- wrist Cartesian impedance, joints 1, 2, 4 (joint 3 held)
 wrist_kp: 800
@@ -48,7 +53,7 @@ min_wrist_height: 0.0
 pose_kp_position: 600
 pose_kd_position: 50
 pose_kp_rotation: 25
-pose_kd_rotation: 2.0
+pose_kd_rotation: 1.0       # halved for joint 7 (driver_damping above)
 null_kp: 4
 null_kd: 1.0
 pose_pinv_damping: 0.02     # damping of the tool Jacobian's pseudo-inverse
