@@ -32,6 +32,18 @@ SimNodeOptions Options() {
   return o;
 }
 
+// Lockstep with stand-ins for the trunk (every 4 ms) and arm (every ms) controllers, no camera,
+// starting at once; `timeout_s` per step.
+SimNodeOptions TwoParticipantOptions(double timeout_s) {
+  SimNodeOptions o = Options();
+  o.participants = {{"trunk_controller", "LEG_COMMAND", "period", 4},
+                    {"arm_controller", "ARM_COMMAND", "period", 1}};
+  o.camera.enabled = false;
+  o.lockstep_start_timeout_s = 0;
+  o.lockstep_timeout_s = timeout_s;
+  return o;
+}
+
 // A stand-in for the controllers, answering every state inside the simulator's own Handle()
 // (memq delivers in the caller's thread): joint PD at the home posture.
 class HoldController {
@@ -111,13 +123,8 @@ TEST(SimNode, LockstepRunsAreIdentical) {
 TEST(SimNode, LockstepDropsASilentParticipantAndTakesItBackWhenItAnswers) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);
-  SimNodeOptions o = Options();
   // The trunk controller goes silent; the arm controller answers every step throughout.
-  o.participants = {{"trunk_controller", "LEG_COMMAND", "period", 4},
-                    {"arm_controller", "ARM_COMMAND", "period", 1}};
-  o.camera.enabled = false;
-  o.lockstep_start_timeout_s = 0;
-  o.lockstep_timeout_s = 0.001;
+  SimNodeOptions o = TwoParticipantOptions(0.001);
   o.lockstep_drop_after = 3;
   auto node = SimNode::Create(*bus, Robot(), o, &error);
   ASSERT_NE(node, nullptr) << error;
@@ -307,12 +314,7 @@ TEST(SimNode, ObeysSimControlAndCountsBadCommands) {
 TEST(SimNode, ALockstepResetWaitsForNoAnswerTheClockRestartRefuses) {
   std::string error;
   auto bus = bus::Bus::Open("memq://", &error);
-  SimNodeOptions o = Options();
-  o.participants = {{"trunk_controller", "LEG_COMMAND", "period", 4},
-                    {"arm_controller", "ARM_COMMAND", "period", 1}};
-  o.camera.enabled = false;
-  o.lockstep_start_timeout_s = 0;
-  o.lockstep_timeout_s = 0.02;
+  const SimNodeOptions o = TwoParticipantOptions(0.02);
   auto node = SimNode::Create(*bus, Robot(), o, &error);
   ASSERT_NE(node, nullptr) << error;
   ASSERT_TRUE(node->LoadScenarioFile(QUADSAG_SOURCE_DIR "/configs/scenarios/bottle_ground.yaml",
