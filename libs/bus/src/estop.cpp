@@ -45,7 +45,14 @@ Estop::Estop(Bus& bus, EstopRole role, std::string process_name)
       publisher_(bus, channels::kEstop),
       subscriber_(bus, channels::kEstop, 64, [this](const estop_t& m) { OnMessage(m); }) {}
 
-void Estop::OnMessage(const estop_t& m) { latch_.Apply(m); }
+void Estop::OnMessage(const estop_t& m) {
+  // The driver hears its own 10 Hz ENGAGE repeats looped back. One sent just before a RESET and
+  // handled just after it latched the driver again, silently, while it answered RELEASED: the
+  // nodes and a soak started a mission on a stopped robot (a search timed out).
+  if (latch_.role() == EstopRole::kDriver && m.command == estop_t::ENGAGE && m.source == name_)
+    return;
+  latch_.Apply(m);
+}
 
 bool Estop::TakeEngaged() {
   const bool fresh = latch_.engages() != taken_engages_;

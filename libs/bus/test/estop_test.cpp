@@ -54,6 +54,30 @@ TEST(EstopLatch, ANodeLetsGoOnlyOnTheDriversRelease) {
   EXPECT_EQ(node.reset_requests(), 0);
 }
 
+// Found by the real-time soak: a driver's own ENGAGE repeat, sent just before a RESET and
+// looped back to it just after, latched it again while it answered RELEASED. The driver now
+// ignores its own ENGAGE; anyone else's after a RESET still latches it.
+TEST(Estop, TheDriverIgnoresItsOwnEngageRepeatLoopedBack) {
+  auto bus = Bus::Open("memq://", nullptr);
+  ASSERT_NE(bus, nullptr);
+  Estop sim(*bus, EstopRole::kDriver, "sim");
+  Publisher<estop_t> op(*bus, channels::kEstop);
+  ASSERT_TRUE(op.Publish(Msg(estop_t::ENGAGE)));
+  bus->HandleAvailable();
+  ASSERT_TRUE(sim.engaged());
+  ASSERT_TRUE(sim.Send(estop_t::ENGAGE, "repeat"));  // its 10 Hz repeat, still in flight
+  ASSERT_TRUE(op.Publish(Msg(estop_t::RESET)));
+  bus->HandleAvailable();
+  EXPECT_FALSE(sim.engaged());
+  EXPECT_TRUE(sim.TakeResetRequest());
+  ASSERT_TRUE(sim.Send(estop_t::ENGAGE, "repeat"));  // looped back after the RESET
+  bus->HandleAvailable();
+  EXPECT_FALSE(sim.engaged());
+  ASSERT_TRUE(op.Publish(Msg(estop_t::ENGAGE)));  // the operator's, after the RESET
+  bus->HandleAvailable();
+  EXPECT_TRUE(sim.engaged());
+}
+
 TEST(Estop, OnTheBusWithAnyStampAndGarbageDropped) {
   auto bus = Bus::Open("memq://", nullptr);
   ASSERT_NE(bus, nullptr);

@@ -432,7 +432,8 @@ struct SimNode::Impl {
     }
     estop.TakeEngaged();
     estop.TakeReleased();
-    if (estop.TakeResetRequest())
+    // RELEASED only when released: an ENGAGE handled after the RESET holds the robot stopped.
+    if (estop.TakeResetRequest() && !estop.engaged())
       for (int i = 0; i < 3; ++i) estop.Send(estop_t::RELEASED);
     if (!estop.engaged()) return;
     const int64_t now = bus::WallClockRate::NowMonotonicUs();

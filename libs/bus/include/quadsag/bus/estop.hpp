@@ -27,6 +27,7 @@ class EstopLatch {
   EstopEvent Apply(const estop_t& m);
 
   bool engaged() const { return engaged_; }
+  EstopRole role() const { return role_; }
   const std::string& engaged_by() const { return engaged_by_; }  // source of the first ENGAGE
   const std::string& reason() const { return reason_; }
   // "E-stop engaged by 'SOURCE' (REASON)", or "" when released.
@@ -52,8 +53,9 @@ class Estop {
   // True once per engagement / release since the last call.
   bool TakeEngaged();
   bool TakeReleased();
-  // Driver: true once per RESET received since the last call (it answers each with RELEASED,
-  // released before or not, so `sag estop --reset` always hears an answer).
+  // Driver: true once per RESET received since the last call (it answers each with RELEASED
+  // when it is released, before or by that RESET, so `sag estop --reset` always hears an
+  // answer; not while an ENGAGE that came after the RESET holds it).
   bool TakeResetRequest();
 
   // Publishes `command` from this process (source = its name); false if it could not be sent.
