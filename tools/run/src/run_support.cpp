@@ -381,15 +381,19 @@ int StartLauncher(const LauncherStart& s, std::string* error) {
       dup2(fd, STDERR_FILENO);
     }
     if (chdir(s.repo_root.c_str()) != 0) _exit(126);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    std::fprintf(stderr, "cannot start %s: %s\n", argv[0], std::strerror(errno));
-    _exit(127);
+    ExecOrExit(args);
   }
   setpgid(pid, pid);
   return pid;
+}
+
+void ExecOrExit(std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(argv[0], argv.data());
+  std::fprintf(stderr, "cannot start %s: %s\n", argv[0], std::strerror(errno));
+  _exit(127);
 }
 
 }  // namespace quadsag::run

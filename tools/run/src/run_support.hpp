@@ -87,4 +87,7 @@ struct LauncherStart {
 };
 int StartLauncher(const LauncherStart& s, std::string* error);
 
+// In a forked child: execv(args), or a message on stderr and _exit(127).
+[[noreturn]] void ExecOrExit(std::vector<std::string>& args);
+
 }  // namespace quadsag::run
