@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -177,8 +178,10 @@ TEST(ChannelGuard, ASenderRestartedContinuesAboveItsOldSequence) {
   }
 }
 
+// ctest runs each test in its own process, two at a time: the pid keeps their files apart.
 std::string TempPath(const std::string& name) {
-  const std::string path = ::testing::TempDir() + "/quadsag_auth_" + name;
+  const std::string path =
+      ::testing::TempDir() + "/quadsag_auth_" + std::to_string(getpid()) + "_" + name;
   std::remove(path.c_str());
   return path;
 }

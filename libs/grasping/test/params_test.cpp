@@ -1,6 +1,7 @@
 // Config loading, the hand built from gripper.yaml, and the G <-> EE frame mapping.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <fstream>
 
 #include "grasp_test_util.hpp"
@@ -30,7 +31,7 @@ TEST(GraspParams, ProjectConfigLoadsAndBuildsTheHandFromTheGripper) {
 }
 
 TEST(GraspParams, BadValuesAreNamed) {
-  const std::string path = ::testing::TempDir() + "/grasp_bad.yaml";
+  const std::string path = ::testing::TempDir() + "/grasp_bad_" + std::to_string(getpid()) + ".yaml";
   {
     std::ifstream in(testing::ConfigPath());
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -47,7 +48,7 @@ TEST(DeriveGraph, TheSimGraphGetsTheRunsScenarioSeedModeAndTarget) {
 }
 
 TEST(DeriveGraph, AGraphWithoutSimOrSupervisorIsAnError) {
-  const std::string file = testing::TempDir() + "/g.yaml";
+  const std::string file = testing::TempDir() + "/g_" + std::to_string(getpid()) + ".yaml";
   std::ofstream(file) << "name: g\nprocesses:\n  - name: sim\n    command: [a]\n";
   std::string text, error;
   EXPECT_FALSE(DeriveGraph(file, {}, &text, &error));
@@ -55,7 +56,7 @@ TEST(DeriveGraph, AGraphWithoutSimOrSupervisorIsAnError) {
                        ": a scenario run needs the processes 'sim' and 'supervisor' (no "
                        "'supervisor')");
   EXPECT_FALSE(DeriveGraph(file + ".missing", {}, &text, &error));
-  EXPECT_NE(error.find("g.yaml.missing"), std::string::npos);
+  EXPECT_NE(error.find(file + ".missing"), std::string::npos) << error;
 }
 
 TEST(ResultLine, RoundTripsWithNullsAndEscapes) {
