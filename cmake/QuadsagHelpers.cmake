@@ -117,6 +117,8 @@ function(quadsag_add_test name)
 endfunction()
 
 # quadsag_add_benchmark(<name> SOURCES ... [DEPS ...]) -- only with QUADSAG_BENCHMARKS=ON.
+# Built by the `benchmarks` target only (not by `all`, so turning them on costs the test build
+# nothing), into <build>/bench/, where tools/bench/bench.sh runs every program it finds.
 function(quadsag_add_benchmark name)
   if(NOT QUADSAG_BENCHMARKS)
     return()
@@ -126,9 +128,10 @@ function(quadsag_add_benchmark name)
   if(NOT ok)
     return()
   endif()
-  add_executable(${name} ${ARG_SOURCES})
+  add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark quadsag_warnings)
   target_compile_definitions(${name} PRIVATE QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
   add_dependencies(benchmarks ${name})
 endfunction()
 if(QUADSAG_BENCHMARKS)

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libopencv-dev libpcl-dev libode-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
   libssl-dev  # HMAC-SHA256 of the authenticated bus (libcrypto)
+  nlohmann-json3-dev  # JSON read by tools/bench (Google Benchmark output)
   iproute2 util-linux procps
   nftables  # sag run --inject loss:P where the kernel has no sch_netem (tc netem)
   clang-14 libclang-rt-14-dev  # tools/fuzz/run.sh: libFuzzer and the clang sanitizer runtimes

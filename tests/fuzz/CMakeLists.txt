@@ -4,7 +4,6 @@ if(NOT QUADSAG_FUZZ)
   return()
 endif()
 
-set(replay_src ${PROJECT_SOURCE_DIR}/tools/replay/src)
 set(types_dir QUADSAG_LCMTYPES_DIR="${PROJECT_SOURCE_DIR}/lcmtypes")
 add_custom_target(quadsag_fuzz)
 
@@ -36,15 +35,12 @@ quadsag_add_fuzzer(config
   DEPS quadsag::arm_control quadsag::locomotion quadsag::perception quadsag::model quadsag::config)
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/libs/grasping/include)
 quadsag_add_fuzzer(tree_xml SOURCES fuzz_tree_xml.cpp DEPS quadsag::behavior)
-# log_io.cpp alone: the replay engine links the controller nodes, the reader needs only LCM.
-quadsag_add_fuzzer(log SOURCES fuzz_log.cpp ${replay_src}/log_io.cpp
-  DEPS quadsag::bus PkgConfig::LCM)
-target_include_directories(fuzz_log PRIVATE ${replay_src})
+# The log reader alone (quadsag_log_io): the replay engine links the controller nodes.
+quadsag_add_fuzzer(log SOURCES fuzz_log.cpp DEPS quadsag_log_io quadsag::bus)
 
 # Binary seeds (encoded sample messages, a short log) generated into the build tree.
-add_executable(quadsag_fuzz_make_seeds make_seeds.cpp ${replay_src}/log_io.cpp)
-target_include_directories(quadsag_fuzz_make_seeds PRIVATE ${replay_src})
-target_link_libraries(quadsag_fuzz_make_seeds PRIVATE quadsag::bus quadsag::lcmreflect
-                      PkgConfig::LCM quadsag_warnings)
+add_executable(quadsag_fuzz_make_seeds make_seeds.cpp)
+target_link_libraries(quadsag_fuzz_make_seeds PRIVATE quadsag_log_io quadsag::bus
+                      quadsag::lcmreflect quadsag_warnings)
 target_compile_definitions(quadsag_fuzz_make_seeds PRIVATE ${types_dir})
 add_dependencies(quadsag_fuzz quadsag_fuzz_make_seeds)

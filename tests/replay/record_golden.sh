@@ -34,6 +34,8 @@ record() {
 # of the simulator's repeated first state, and once (2026-12-13) a trunk controller recording
 # then did not replay from its start; keep the previous log of a node whose code did not change.
 lockstep="$(record lockstep lockstep 40)"
+# The graph beside the logs: a replay takes each node's options (the supervisor's --target) from it.
+cp configs/graphs/sim.yaml "$data/graph.yaml"
 # Windows from the start (a node's state depends on all it saw before): the trunk and arm
 # controllers for the first seconds (standing, search), the supervisor for longer (50 Hz).
 "$bin/quadsag_replay" trim "$lockstep" "$data/bottle_ground_trunk_controller.lcmlog" \

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "log_io.hpp"
+#include "run_settings.hpp"
 #include "types_dir.hpp"
 
 namespace quadsag::replay {
@@ -99,6 +100,63 @@ TEST_P(GoldenTest, UnchangedCodeReplaysBitExactly) {
 
 INSTANTIATE_TEST_SUITE_P(Nodes, GoldenTest,
                          ::testing::Values("trunk_controller", "arm_controller", "supervisor"));
+
+// The golden logs sit beside the graph they were recorded with (tests/data/graph.yaml): the
+// supervisor's --target comes from it, with nothing repeated by hand.
+TEST_F(ReplayTest, TheSupervisorsTargetComesFromTheRunsGraph) {
+  ReplayOptions options;
+  std::vector<std::string> notes;
+  std::string error;
+  ASSERT_TRUE(FillSettingsFromRun(Golden("supervisor"), "supervisor", &options.settings, &notes,
+                                  &error))
+      << error;
+  EXPECT_EQ(options.settings.target_class, "bottle");
+  ReplayResult result;
+  ASSERT_TRUE(Replay(Golden("supervisor"), *FindNode("supervisor"), options, types_, false,
+                     &result, &error))
+      << error;
+  EXPECT_FALSE(result.report.Diverged()) << result.report.FirstDivergence();
+}
+
+TEST_F(ReplayTest, RunOptionsFillWhatTheReplayWasNotGiven) {
+  fs::create_directories(dir_ + "/run");
+  Write("run/graph.yaml",
+        "name: g\nprocesses:\n"
+        "  - name: sim\n    command: [quadsag_simulator, --lockstep]\n"
+        "  - name: supervisor\n    command: [quadsag_supervisor, --target, ball, --tree, "
+        "configs/trees/sag.xml, --lcm-url, \"udpm://239.255.76.67:7667?ttl=0\", "
+        "--grasp-class, box]\n"
+        "  - name: arm_controller\n    command: [quadsag_arm_controller, --config]\n");
+  const std::string log = dir_ + "/run/bus.lcmlog";
+  NodeSettings s;
+  s.grasp_class = "bottle";  // given to the replay: wins over the run's
+  std::vector<std::string> notes;
+  std::string error;
+  ASSERT_TRUE(FillSettingsFromRun(log, "supervisor", &s, &notes, &error)) << error;
+  EXPECT_EQ(s.target_class, "ball");
+  EXPECT_EQ(s.tree_path, QUADSAG_SOURCE_DIR "/configs/trees/sag.xml");  // found in the source
+  EXPECT_EQ(s.grasp_class, "bottle");
+  ASSERT_EQ(notes.size(), 4u);
+  EXPECT_NE(notes[2].find("--lcm-url udpm://239.255.76.67:7667?ttl=0 left out"),
+            std::string::npos)
+      << notes[2];
+  EXPECT_NE(notes[3].find("not taken (given to the replay: bottle)"), std::string::npos)
+      << notes[3];
+
+  NodeSettings arm;
+  EXPECT_FALSE(FillSettingsFromRun(log, "arm_controller", &arm, &notes, &error));
+  EXPECT_NE(error.find("process arm_controller: --config has no value"), std::string::npos)
+      << error;
+
+  NodeSettings trunk;  // no such process in the graph, and no graph at all: nothing changes
+  EXPECT_TRUE(FillSettingsFromRun(log, "trunk_controller", &trunk, &notes, &error));
+  EXPECT_TRUE(FillSettingsFromRun(dir_ + "/bus.lcmlog", "supervisor", &trunk, &notes, &error));
+  EXPECT_TRUE(trunk.config_path.empty() && trunk.target_class.empty());
+
+  Write("run/graph.yaml", "name: g\nprocesses: [");
+  EXPECT_FALSE(FillSettingsFromRun(log, "supervisor", &trunk, &notes, &error));
+  EXPECT_NE(error.find("graph.yaml"), std::string::npos) << error;
+}
 
 // In realtime mode the logger and the controller receive the datagrams separately, so a
 // BASE_COMMAND can sit on the other side of a ROBOT_STATE in the log than it did for the process:

@@ -12,6 +12,7 @@
 #include "log_io.hpp"
 #include "quadsag/bus/channels.hpp"
 #include "replay.hpp"
+#include "run_settings.hpp"
 #include "types_dir.hpp"
 
 namespace quadsag::replay {
@@ -43,8 +44,10 @@ trim     writes the node's inputs and outputs up to --to into OUT, with only the
 NODE is trunk_controller|arm_controller|supervisor. The tolerance file is YAML:
   default: 1.0e-9                   # absolute, every field
   fields: {"ARM_COMMAND.tau_ff[*]": 1.0e-6}   # CHANNEL.field, '*' wildcard, longest wins
---config/--robot/--tree/--target/--grasp-class are the process' own options (defaults: the
-project's configs). Exit status: 0 match, 1 divergence, 2 bad usage or input.
+--config/--robot/--tree/--target/--grasp-class are the process' own options. Those not given
+are taken from the run: the command line of process NODE in graph.yaml beside LOG (what
+quadsag_run writes into a run folder); without one, the project's configs.
+Exit status: 0 match, 1 divergence, 2 bad usage or input.
 )";
 
 class UsageError : public std::runtime_error {
@@ -221,6 +224,13 @@ int Run(int argc, char** argv) {
   }
   ReplayOptions options = a.replay;
   std::string error;
+  if (a.command == "replay") {  // the node as the run started it (options given here win)
+    std::vector<std::string> notes;
+    if (!FillSettingsFromRun(a.files[0], a.node, &options.settings, &notes, &error)) {
+      throw std::runtime_error(error);
+    }
+    for (const std::string& note : notes) std::printf("options: %s\n", note.c_str());
+  }
   if (!a.tolerance_path.empty() && !LoadTolerances(a.tolerance_path, &options.tolerances, &error)) {
     throw std::runtime_error(error);
   }
