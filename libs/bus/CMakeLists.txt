@@ -13,14 +13,15 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 quadsag_add_library(bus
   SOURCES src/bus.cpp src/validate.cpp src/loop.cpp src/heartbeat.cpp src/realtime.cpp
-          src/process.cpp src/wire.cpp src/clock.cpp src/estop.cpp src/auth.cpp ${bus_schema_cpp}
+          src/process.cpp src/wire.cpp src/clock.cpp src/estop.cpp src/auth.cpp
+          src/image_headers.cpp ${bus_schema_cpp}
   PUBLIC_DEPS quadsag::lcmtypes Threads::Threads
   PRIVATE_DEPS quadsag::lcmreflect OpenSSL::Crypto)
 
 quadsag_add_test(bus_test
   SOURCES test/bus_test.cpp test/validate_test.cpp test/loop_test.cpp test/heartbeat_test.cpp
           test/process_test.cpp test/wire_test.cpp test/clock_test.cpp test/estop_test.cpp
-          test/auth_test.cpp
+          test/auth_test.cpp test/image_headers_test.cpp
   DEPS quadsag::bus)
 
 # Needs a multicast-capable loopback: run it inside a private network namespace, e.g.

@@ -78,9 +78,16 @@ void DetectorNode::Reject(const std::string& why) {
   last_reject_reason_ = why;
 }
 
-void DetectorNode::OnFrame(const camera_frame_t& frame) {
+void DetectorNode::OnFrame(const camera_frame_t& wire) {
   const bus::ComputeTimer timer;  // processing time only; message time comes from the frame
-  latest_utime_ = std::max(latest_utime_, frame.utime);
+  latest_utime_ = std::max(latest_utime_, wire.utime);
+  // A compressed frame is decoded first (its time counts as processing).
+  const camera_frame_t* raw = decoder_.Raw(wire, &why_);
+  if (raw == nullptr) {
+    Reject("cannot decode the frame: " + why_);
+    return;
+  }
+  const camera_frame_t& frame = *raw;
   if (!CheckFrame(frame, &why_)) {
     Reject(why_);
     return;

@@ -13,6 +13,7 @@
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/subscriber.hpp"
+#include "quadsag/camera_codec/codec.hpp"
 #include "quadsag/camera_frame_t.hpp"
 #include "quadsag/detections_t.hpp"
 #include "quadsag/detector_target_t.hpp"
@@ -72,6 +73,7 @@ class DetectorNode {
   int64_t unknown_target_requests_ = 0;
   std::string last_reject_reason_;
   std::string why_;  // reused error buffer
+  camera_codec::FrameDecoder decoder_;  // compressed CAMERA frames to raw pixels
 };
 
 }  // namespace quadsag::detector

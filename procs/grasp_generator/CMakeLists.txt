@@ -3,7 +3,7 @@
 add_library(quadsag_grasp_generator_node STATIC grasp_generator_node.cpp)
 target_include_directories(quadsag_grasp_generator_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadsag_grasp_generator_node PUBLIC quadsag::grasping quadsag::bus
-                      PRIVATE quadsag_warnings)
+                      quadsag::camera_codec PRIVATE quadsag_warnings)
 set_target_properties(quadsag_grasp_generator_node PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 quadsag_add_executable(quadsag_grasp_generator SOURCES main.cpp DEPS quadsag_grasp_generator_node)

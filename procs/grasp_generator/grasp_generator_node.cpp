@@ -130,6 +130,11 @@ void GraspGeneratorNode::OnRequest(const grasp_request_t& request) {
   std::string why;
   int64_t frame_utime = request.frame_utime;
   const camera_frame_t* frame = FindFrame(request, &why);
+  if (frame != nullptr) {  // the ring keeps frames as sent: the one chosen is decoded now
+    frame_utime = frame->utime;
+    frame = decoder_.Raw(*frame, &why);
+    if (frame == nullptr) why = "cannot decode the frame: " + why;
+  }
   grasping::Box box;
   if (frame != nullptr) {
     frame_utime = frame->utime;

@@ -14,6 +14,7 @@
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/subscriber.hpp"
+#include "quadsag/camera_codec/codec.hpp"
 #include "quadsag/camera_frame_t.hpp"
 #include "quadsag/detections_t.hpp"
 #include "quadsag/grasp_candidates_t.hpp"
@@ -57,6 +58,7 @@ class GraspGeneratorNode {
   bus::LoopStats loop_stats_;
 
   std::vector<camera_frame_t> frames_;  // ring, slots reused (their buffers keep capacity)
+  camera_codec::FrameDecoder decoder_;  // the frame a request uses, compressed to raw pixels
   std::vector<detections_t> detection_ring_;
   int next_frame_ = 0, next_detections_ = 0;
   int num_frames_ = 0, num_detections_ = 0;

@@ -2,7 +2,7 @@
 add_library(quadsag_driver_checks STATIC src/checks.cpp)
 target_include_directories(quadsag_driver_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadsag_driver_checks PUBLIC quadsag::bus quadsag::model quadsag::lcmtypes
-                      PRIVATE quadsag_warnings)
+                      quadsag::camera_codec PRIVATE quadsag_warnings)
 
 quadsag_add_executable(quadsag_driver_check SOURCES src/main.cpp DEPS quadsag_driver_checks)
 target_compile_definitions(quadsag_driver_check PRIVATE QUADSAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

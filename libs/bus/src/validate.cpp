@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "quadsag/bus/image_headers.hpp"
+
 namespace quadsag::bus {
 namespace {
 
@@ -194,16 +196,34 @@ bool Validate(const camera_frame_t& m, std::string* why) {
   Check c("camera_frame_t", why);
   ValidIntrinsics(c, "color_intrinsics", m.color_intrinsics);
   ValidIntrinsics(c, "depth_intrinsics", m.depth_intrinsics);
-  c.Enum("color_encoding", m.color_encoding, 0, 1).Enum("depth_encoding", m.depth_encoding, 0, 0);
+  c.Enum("color_encoding", m.color_encoding, 0, camera_frame_t::COLOR_JPEG)
+      .Enum("depth_encoding", m.depth_encoding, 0, camera_frame_t::DEPTH_PNG_U16_MM);
   c.Size("color_size", m.color_size, m.color, int64_t{kMaxImageSide} * kMaxImageSide * 3);
   c.Size("depth_size", m.depth_size, m.depth, int64_t{kMaxImageSide} * kMaxImageSide * 2);
   if (!c.ok()) return false;
-  const int64_t color_expected = int64_t{m.color_intrinsics.width} * m.color_intrinsics.height * 3;
-  const int64_t depth_expected = int64_t{m.depth_intrinsics.width} * m.depth_intrinsics.height * 2;
-  c.True(m.color_size == color_expected, "color_size",
-         "does not match width * height * 3 of color_intrinsics");
-  c.True(m.depth_size == depth_expected, "depth_size",
-         "does not match width * height * 2 of depth_intrinsics");
+  const camera_intrinsics_t& kc = m.color_intrinsics;
+  const camera_intrinsics_t& kd = m.depth_intrinsics;
+  if (m.color_encoding == camera_frame_t::COLOR_JPEG) {
+    // The header's size and components against the intrinsics; the pixels are the decoder's.
+    ImageHeader h;
+    std::string bad;
+    c.True(ReadJpegHeader(m.color.data(), m.color.size(), &h, &bad), "color", bad);
+    c.True(h.width == kc.width && h.height == kc.height && h.channels == 3 && h.bit_depth == 8,
+           "color", "JPEG is not an 8-bit 3-component image of color_intrinsics' size");
+  } else {
+    c.True(m.color_size == int64_t{kc.width} * kc.height * 3, "color_size",
+           "does not match width * height * 3 of color_intrinsics");
+  }
+  if (m.depth_encoding == camera_frame_t::DEPTH_PNG_U16_MM) {
+    ImageHeader h;
+    std::string bad;
+    c.True(ReadPngHeader(m.depth.data(), m.depth.size(), &h, &bad), "depth", bad);
+    c.True(h.width == kd.width && h.height == kd.height && h.channels == 1 && h.bit_depth == 16,
+           "depth", "PNG is not a 16-bit grey image of depth_intrinsics' size");
+  } else {
+    c.True(m.depth_size == int64_t{kd.width} * kd.height * 2, "depth_size",
+           "does not match width * height * 2 of depth_intrinsics");
+  }
   c.Finite("depth_min", m.depth_min).Finite("depth_max", m.depth_max);
   c.True(m.depth_min >= 0 && m.depth_min < m.depth_max, "depth_min", "must be in [0, depth_max)");
   c.Finite("p_BC", m.p_BC, 3).UnitQuaternion("quat_BC", m.quat_BC);

@@ -118,6 +118,37 @@ TEST_F(DetectorNodeTest, BgrFramesAreDetectedToo) {
   EXPECT_TRUE(detections_->latest().has_target);
 }
 
+// JPEG colour and PNG depth (sim/DRIVER_CONTRACT.md "Camera encodings"): the same detection,
+// the same depth (PNG is lossless); a frame that does not decode is a counted reject.
+TEST_F(DetectorNodeTest, CompressedFramesAreDecodedAndDetectedTheSame) {
+  camera_codec::EncodeOptions compressed;
+  compressed.color = "jpeg";
+  compressed.depth = "png";
+  camera_frame_t wire;
+  std::string why;
+  ASSERT_TRUE(camera_codec::EncodeFrame(BottleFrame(5), compressed, &wire, &why)) << why;
+  PublishRaw(*bus_, kCameraChannel, wire);
+  Pump();
+  ASSERT_EQ(detections_->counters().messages, 1u);
+  const detections_t& d = detections_->latest();
+  ASSERT_EQ(d.num_detections, 1);
+  EXPECT_NEAR(d.detections[0].box[0], 250, 2);
+  EXPECT_NEAR(d.detections[0].box[3], 160, 2);
+  ASSERT_TRUE(d.target_3d_valid);
+  EXPECT_NEAR(d.target_depth, 1.2, 1e-9);
+
+  camera_frame_t cut = wire;  // the PNG's header is fine (the bus passes it), its data ends
+  cut.utime += 66'000;
+  cut.depth.resize(cut.depth.size() / 2);
+  cut.depth_size = static_cast<int32_t>(cut.depth.size());
+  PublishRaw(*bus_, kCameraChannel, cut);
+  Pump();
+  EXPECT_EQ(detections_->counters().messages, 1u);
+  EXPECT_EQ(node_->frames_rejected(), 1);
+  EXPECT_EQ(node_->last_reject_reason(),
+            "cannot decode the frame: depth: the PNG does not decode to its header's image");
+}
+
 TEST_F(DetectorNodeTest, MalformedFramesAreCountedAndAnsweredByNothing) {
   // Size inconsistent with the intrinsics: the bus subscriber rejects it.
   camera_frame_t wrong_size = BottleFrame(1);

@@ -111,6 +111,52 @@ TEST_F(GraspGeneratorNodeTest, RequestWithABoxIsAnsweredWithRankedCandidates) {
   EXPECT_EQ(node_->requests_served(), 1);
 }
 
+// The frame a request names is decoded from JPEG colour and PNG depth: the same grasps as from
+// the raw frame (the depth is lossless).
+TEST_F(GraspGeneratorNodeTest, ACompressedFrameGivesTheGraspsOfTheRawOne) {
+  PublishRaw(*bus_, bus::channels::kCamera, scene_.frame);
+  PublishRaw(*bus_, bus::channels::kGraspRequest, Request(1));
+  Pump();
+  ASSERT_EQ(replies_->counters().messages, 1u);
+  const grasp_candidates_t from_raw = replies_->latest();
+  ASSERT_TRUE(from_raw.success) << from_raw.failure_reason;
+
+  camera_codec::EncodeOptions compressed;
+  compressed.color = "jpeg";
+  compressed.depth = "png";
+  camera_frame_t wire;
+  std::string why;
+  scene_.frame.utime += 66'000;
+  ASSERT_TRUE(camera_codec::EncodeFrame(scene_.frame, compressed, &wire, &why)) << why;
+  PublishRaw(*bus_, bus::channels::kCamera, wire);
+  grasp_request_t request = Request(2);
+  request.frame_utime = wire.utime;
+  PublishRaw(*bus_, bus::channels::kGraspRequest, request);
+  Pump();
+  ASSERT_EQ(replies_->counters().messages, 2u);
+  const grasp_candidates_t& m = replies_->latest();
+  ASSERT_TRUE(m.success) << m.failure_reason;
+  EXPECT_EQ(m.frame_utime, wire.utime);
+  ASSERT_EQ(m.num_grasps, from_raw.num_grasps);
+  for (int i = 0; i < m.num_grasps; ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(m.grasps[i].p_W_tcp[k], from_raw.grasps[i].p_W_tcp[k], 1e-6) << i << " " << k;
+
+  camera_frame_t cut = wire;  // a PNG whose data ends early: a failure reply with the reason
+  cut.utime += 66'000;
+  cut.depth.resize(cut.depth.size() / 2);
+  cut.depth_size = static_cast<int32_t>(cut.depth.size());
+  PublishRaw(*bus_, bus::channels::kCamera, cut);
+  request = Request(3);
+  request.frame_utime = cut.utime;
+  PublishRaw(*bus_, bus::channels::kGraspRequest, request);
+  Pump();
+  ASSERT_EQ(replies_->counters().messages, 3u);
+  EXPECT_FALSE(replies_->latest().success);
+  EXPECT_EQ(replies_->latest().failure_reason,
+            "cannot decode the frame: depth: the PNG does not decode to its header's image");
+}
+
 TEST_F(GraspGeneratorNodeTest, RequestByClassUsesTheDetectionsOfThatFrame) {
   PublishRaw(*bus_, bus::channels::kCamera, scene_.frame);
   PublishRaw(*bus_, bus::channels::kDetections, Detections());

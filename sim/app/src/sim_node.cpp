@@ -11,6 +11,7 @@
 #include "quadsag/bus/loop.hpp"
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/subscriber.hpp"
+#include "quadsag/camera_codec/codec.hpp"
 
 namespace quadsag::simnode {
 namespace {
@@ -139,6 +140,10 @@ struct SimNode::Impl {
 
   robot_state_t state{};
   camera_frame_t frame{};
+  // The frame as sent when the config compresses it (JPEG colour, PNG depth).
+  camera_codec::EncodeOptions encode;
+  bool compress = false;
+  camera_frame_t wire_frame{};
   sim_truth_t truth{};
   SimCounters counters;
   std::vector<ParticipantState> participants;
@@ -310,7 +315,12 @@ struct SimNode::Impl {
     images.CopyDepthBytesLittleEndian(frame.depth.data());
     PutPose(world->X_BC(), frame.p_BC, frame.quat_BC);
     PutPose(world->X_WC(), frame.p_WC, frame.quat_WC);
-    if (camera_pub.Publish(frame)) {
+    if (compress && !camera_codec::EncodeFrame(frame, encode, &wire_frame, &error)) {
+      ++counters.render_errors;
+      std::fprintf(stderr, "sim: encoding the frame failed: %s\n", error.c_str());
+      return;
+    }
+    if (camera_pub.Publish(compress ? wire_frame : frame)) {
       ++counters.frames;
       last_frame_utime = frame.utime;
       frame_answerable = unanswerable_frames == 0;
@@ -535,6 +545,10 @@ std::unique_ptr<SimNode> SimNode::Create(bus::Bus& bus, const model::RobotDescri
   s.frame.depth.resize(s.frame.depth_size);
   s.frame.depth_min = robot.camera.depth_range.min;
   s.frame.depth_max = robot.camera.depth_range.max;
+  s.encode.color = options.camera.color_encoding;
+  s.encode.jpeg_quality = options.camera.jpeg_quality;
+  s.encode.depth = options.camera.depth_encoding;
+  s.compress = s.encode.color != "raw" || s.encode.depth != "raw";
 
   for (const auto& p : options.participants) s.participants.push_back({p});
   Impl* self = impl.get();

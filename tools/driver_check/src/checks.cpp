@@ -130,6 +130,11 @@ void ContractObserver::OnCamera(const camera_frame_t& f, int64_t wall_us) {
     Bad(&frame_problems_, &bad_frames_, at + "image byte counts differ from color_size/depth_size");
     return;
   }
+  // A compressed frame must decode to its intrinsics' images, not only carry valid headers.
+  if (!camera_codec::IsRaw(f) && decoder_.Raw(f, &why) == nullptr) {
+    Bad(&frame_problems_, &bad_frames_, at + "does not decode: " + why);
+    return;
+  }
   const camera_intrinsics_t& k = f.color_intrinsics;
   if (k.fx <= 0 || k.fy <= 0 || k.width <= 0 || k.height <= 0) {
     Bad(&intrinsics_problems_, &bad_intrinsics_, at + "no colour intrinsics (zero fx/fy/size)");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "quadsag/camera_codec/codec.hpp"
 #include "quadsag/camera_frame_t.hpp"
 #include "quadsag/estop_t.hpp"
 #include "quadsag/heartbeat_t.hpp"
@@ -62,6 +63,7 @@ class ContractObserver {
   CheckOptions options_;
   Stream state_, camera_, heartbeat_;
   int64_t bad_states_ = 0, bad_frames_ = 0, bad_intrinsics_ = 0, undecodable_ = 0;
+  camera_codec::FrameDecoder decoder_;  // a compressed frame must decode
   std::vector<std::string> state_problems_, frame_problems_, intrinsics_problems_, decode_problems_;
   int64_t frames_with_intrinsics_ = 0;
 };

@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "quadsag/camera_codec/codec.hpp"
+
 namespace quadsag::viz {
 namespace {
 
@@ -96,7 +98,15 @@ std::string ResolveScenario(const std::string& option, const std::string& log_pa
   return "";
 }
 
-cv::Mat CameraFrameToBgr(const camera_frame_t& f, std::string* error) {
+cv::Mat CameraFrameToBgr(const camera_frame_t& wire, std::string* error) {
+  camera_codec::FrameDecoder decoder;  // a compressed frame (JPEG, PNG) to raw pixels
+  std::string why;
+  const camera_frame_t* raw = decoder.Raw(wire, &why);
+  if (raw == nullptr) {
+    *error = "CAMERA frame " + std::to_string(wire.frame_id) + ": " + why;
+    return {};
+  }
+  const camera_frame_t& f = *raw;
   const int w = f.color_intrinsics.width, h = f.color_intrinsics.height;
   if (w <= 0 || h <= 0 || w > 8192 || h > 8192) {
     *error = "CAMERA frame " + std::to_string(f.frame_id) + " has a bad size " + std::to_string(w) +

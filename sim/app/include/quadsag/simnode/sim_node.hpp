@@ -50,6 +50,10 @@ struct SimNodeOptions {
     int height = 240;
     double noise_std_per_z2 = 0.0;
     double dropout = 0.0;
+    // On the wire (sim/DRIVER_CONTRACT.md "Camera"): raw, or JPEG colour and PNG depth.
+    std::string color_encoding = "raw";  // raw | jpeg
+    int jpeg_quality = 90;
+    std::string depth_encoding = "raw";  // raw | png
     template <class A>
     void Serialize(A* a) {
       a->Visit("enabled", &enabled);
@@ -58,6 +62,9 @@ struct SimNodeOptions {
       a->Visit("height", &height, config::Bounds{16, 4096});
       a->VisitOptional("noise_std_per_z2", &noise_std_per_z2, config::Bounds{0.0, 0.1});
       a->VisitOptional("dropout", &dropout, config::Bounds{0.0, 1.0});
+      a->VisitEnum("color_encoding", &color_encoding, {"raw", "jpeg"}, false);
+      a->VisitOptional("jpeg_quality", &jpeg_quality, config::Bounds{1, 100});
+      a->VisitEnum("depth_encoding", &depth_encoding, {"raw", "png"}, false);
     }
   } camera;
   double truth_rate_hz = 100;
