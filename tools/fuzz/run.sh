@@ -41,7 +41,8 @@ cc="${QUADSAG_FUZZ_CC:-$(command -v clang-14 || command -v clang || true)}"
 [[ -n "$cxx" && -n "$cc" ]] || { echo "fuzz: needs clang (tools/install-deps.sh)" >&2; exit 2; }
 if [[ ! -f "$build/build.ninja" ]]; then
   cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_C_COMPILER="$cc" \
-    -DQUADSAG_FUZZ=ON >&2 || { echo "fuzz: configuring $build failed" >&2; exit 2; }
+    -DQUADSAG_FUZZ=ON -DQUADSAG_DEBUG_INFO="${QUADSAG_DEBUG_INFO:-lines}" >&2 ||
+    { echo "fuzz: configuring $build failed" >&2; exit 2; }
 fi
 build_targets=(quadsag_fuzz_make_seeds)
 for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done

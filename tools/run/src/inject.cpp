@@ -414,7 +414,8 @@ std::string DescribeDrops(const std::vector<Injection>& injections,
   std::string out;
   for (const auto& channel : channels) {
     std::string per;
-    for (const auto& [process, values] : counters) {
+    for (const auto& [process, by_name] : counters) {
+      const auto& values = by_name;  // clang 14 cannot capture a structured binding
       const auto get = [&](const std::string& name) -> int64_t {
         const auto it = values.find(channel + "." + name);
         return it == values.end() ? -1 : it->second;
