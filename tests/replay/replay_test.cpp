@@ -118,6 +118,35 @@ TEST_F(ReplayTest, TheSupervisorsTargetComesFromTheRunsGraph) {
   EXPECT_FALSE(result.report.Diverged()) << result.report.FirstDivergence();
 }
 
+// A run stopped right after a state: the log ends before the node's answer to it. The replay
+// compares up to the last answered state and says so; it is no divergence.
+TEST_F(ReplayTest, ALogEndingBeforeTheAnswerToItsLastStateStillMatches) {
+  std::vector<LogMessage> messages;
+  std::string error;
+  ASSERT_TRUE(ForEachLogEvent(
+      Golden("arm_controller"),
+      [&](int64_t t, int64_t, const std::string& channel, const uint8_t* data, int32_t size) {
+        messages.push_back({t, 0, channel, {data, data + size}});
+        return true;
+      },
+      &error))
+      << error;
+  // Drop everything after the last ROBOT_STATE: its ARM_COMMAND (and BASE_COMMAND) never made
+  // it into the log.
+  std::size_t last_state = 0;
+  for (std::size_t i = 0; i < messages.size(); ++i)
+    if (messages[i].channel == "ROBOT_STATE") last_state = i;
+  messages.resize(last_state + 1);
+  const std::string cut = dir_ + "/stopped.lcmlog";
+  ASSERT_TRUE(WriteLog(cut, messages, &error)) << error;
+  const ReplayResult r = Run(cut, "arm_controller");
+  EXPECT_FALSE(r.report.Diverged()) << r.report.FirstDivergence();
+  bool noted = false;
+  for (const std::string& n : r.notes) noted |= n.find("the log ends before the ARM_COMMAND") == 0;
+  EXPECT_TRUE(noted);
+  EXPECT_EQ(r.report.channels.at("ARM_COMMAND").extra, 0);
+}
+
 TEST_F(ReplayTest, RunOptionsFillWhatTheReplayWasNotGiven) {
   fs::create_directories(dir_ + "/run");
   Write("run/graph.yaml",

@@ -169,8 +169,17 @@ void BM_SagStep(benchmark::State& state) {
   arm_status_t arm{};
   detections_t det{};
   det.target_class = "ball";
+  // The ball 3 m ahead of a robot standing at the origin: far enough to walk towards.
+  det.target_3d_valid = approach;
+  det.p_W_target[0] = 3.0, det.p_W_target[2] = 0.1;
+  det.image_width = 424, det.image_height = 240;
+  robot_state_t robot{};
+  robot.quat_WB[0] = 1.0;
+  robot.p_WB[2] = 0.55;
   int64_t t = 1'000'000;
   sag::SagInputs in;
+  sag::Phase last_phase = sag::Phase::kSearch;
+  in.robot_state = &robot;
   in.arm_status = &arm;
   in.detections = &det;
   auto step = [&] {
@@ -179,18 +188,25 @@ void BM_SagStep(benchmark::State& state) {
     det.has_target = approach;
     const sag::SagOutputs& out = sup->Step(in, t);
     arm.sag_sequence = out.command.sequence;
-    // Align completes at once in the approach case; nothing else is ever reached.
-    arm.reached = approach ? sag_command_t::ARM_WRIST_POSITION : 0;
+    // The home posture and the align complete at once in the approach case, so the tree walks
+    // towards the target (and stays there); in the search case nothing is ever reached.
+    arm.reached = approach ? (int32_t{sag_command_t::ARM_HOME_POSTURE} |
+                              int32_t{sag_command_t::ARM_WRIST_POSITION})
+                           : 0;
     arm.yaw_error = 0.0;
     arm.target_visible = approach;
+    last_phase = out.phase;
     return out.command.base_units;
   };
   for (int i = 0; i < 50; ++i) step();  // reach the steady state
   const int32_t expected = approach ? (int32_t{sag_command_t::BASE_MOVE_FORWARD_DISTANCE} |
                                        int32_t{sag_command_t::BASE_ROTATE_YAW_AS_EE})
                                     : int32_t{sag_command_t::BASE_MAINTAIN_POSE};
-  if (step() != expected) {
-    state.SkipWithError("not in the expected phase");
+  if (const int32_t units = step(); units != expected) {
+    const std::string why = std::string("not in the expected phase: ") + ToString(last_phase) +
+                            " with base units " + std::to_string(units) + ", expected " +
+                            std::to_string(expected);
+    state.SkipWithError(why.c_str());
     return;
   }
   PerIteration timer(1 << 22);

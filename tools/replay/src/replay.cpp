@@ -229,6 +229,20 @@ bool Replay(const std::string& log_path, const NodeSpec& node, const ReplayOptio
   if (result->last_state_utime >= 0) {
     compare.to_utime = std::min(compare.to_utime, result->last_state_utime);
   }
+  // A run stopped right after a state can end the log before the node's answer to it: the
+  // comparison ends at the last state the log holds an answer to.
+  const auto answers = result->expected.find(node.tick_output);
+  if (answers != result->expected.end() && !answers->second.empty()) {
+    int64_t last_answered = answers->second.front().utime;
+    for (const OutputMessage& m : answers->second) last_answered = std::max(last_answered, m.utime);
+    if (last_answered < compare.to_utime && compare.to_utime == result->last_state_utime) {
+      result->notes.push_back("the log ends before the " + node.tick_output +
+                              " answering the last state (t = " +
+                              std::to_string(1e-6 * static_cast<double>(compare.to_utime)) +
+                              " s): compared up to the last answered state");
+      compare.to_utime = last_answered;
+    }
+  }
   result->report =
       Compare(types, options.tolerances, node.outputs, result->expected, result->actual, compare);
   result->replay_wall_s =
