@@ -29,9 +29,9 @@ camera:
   fps: 15
   width: 424
   height: 240
-  color_encoding: raw   # on the wire: raw | jpeg (jpeg_quality); sim/DRIVER_CONTRACT.md "Camera"
+  color_encoding: jpeg  # on the wire: raw | jpeg (jpeg_quality); sim/DRIVER_CONTRACT.md "Camera"
   jpeg_quality: 90
-  depth_encoding: raw   # raw | png (lossless 16-bit)
+  depth_encoding: png   # raw | png (lossless 16-bit)
 truth_rate_hz: 100
 heartbeat_rate_hz: 2
 lockstep_timeout_s: 0.25

@@ -10,6 +10,7 @@
 #include "quadsag/bus/publisher.hpp"
 #include "quadsag/bus/subscriber.hpp"
 #include "quadsag/perception/pipeline.hpp"
+#include "quadsag/camera_codec/codec.hpp"
 #include "quadsag/render/camera.hpp"
 #include "quadsag/simnode/sim_node.hpp"
 
@@ -94,7 +95,12 @@ Result SeeBottleAt(double ground_distance) {
   node->Run(0.6);
   bus->HandleAvailable();
   EXPECT_TRUE(frames.has_message());
-  const camera_frame_t& f = frames.latest();
+  // The frame as the detector process sees it: decoded when the simulator compresses it.
+  camera_codec::FrameDecoder decoder;
+  const camera_frame_t* raw = decoder.Raw(frames.latest(), &error);
+  EXPECT_NE(raw, nullptr) << error;
+  if (raw == nullptr) return out;
+  const camera_frame_t& f = *raw;
 
   perception::DetectorConfig config;
   EXPECT_TRUE(perception::LoadDetectorConfig(QUADSAG_SOURCE_DIR "/configs/perception/detector.yaml",
@@ -105,7 +111,8 @@ Result SeeBottleAt(double ground_distance) {
   pipeline->SetTargetClass("bottle");
   perception::FrameInput in;
   in.color = {f.color.data(), f.color_intrinsics.width, f.color_intrinsics.height,
-              perception::ColorEncoding::kRgb8};
+              f.color_encoding == camera_frame_t::COLOR_BGR8 ? perception::ColorEncoding::kBgr8
+                                                             : perception::ColorEncoding::kRgb8};
   in.color_intrinsics = {f.color_intrinsics.width, f.color_intrinsics.height,
                          f.color_intrinsics.fx, f.color_intrinsics.fy, f.color_intrinsics.cx,
                          f.color_intrinsics.cy};
