@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # CI step (after tools/sag test): unit tests under sanitizers.
-#   tools/ci/sanitize.sh [asan] [asan-mission] [asan-gcc] [tsan]   (all but asan-gcc when none)
+#   tools/ci/sanitize.sh [asan] [asan-mission] [asan-units] [asan-gcc] [tsan]
+#   (asan, asan-mission and tsan when none is named, as CI runs them)
 # asan:     ASan+UBSan with clang in the fuzz build folder (<build>-fuzz, QUADSAG_FUZZ=ON): the
 #           libraries are compiled once for the fuzz targets and these tests: the bus, lcmreflect,
 #           config, behavior, scenario, graph and supervisor unit tests and the hostile-datagram
 #           test (asan_targets below).
 # asan-mission: in the same clang folder, the six processes, the simulator and the runner, and
 #           the lockstep bottle mission through them (CTest e2e_grasp_bottle_ground).
+# asan-units: in the same clang folder, the unit tests asan leaves out (arm control, locomotion,
+#           model, servoing, grasping, perception, render, codec, the node and world tests): not
+#           in CI by default (its time), see README "Sanitizers and fuzzing".
 # asan-gcc: the same tests with gcc, QUADSAG_SANITIZE=ON, in <build>-asan (slower to build).
 # tsan:     gcc, QUADSAG_SANITIZE=thread, in <build>-tsan: the bus and launcher tests.
 # <build> is $QUADSAG_BUILD_DIR or <repo>/build. Tests run in a private network namespace
@@ -29,6 +33,11 @@ asan_targets=(behavior_allocation_test behavior_blackboard_test behavior_control
 # The clang build also holds the fuzz targets: CTest replays their committed corpora under ASan.
 fuzz_targets=()
 for t in $("$repo/tools/fuzz/run.sh" --list); do fuzz_targets+=("fuzz_$t"); done
+asan_unit_targets=(arm_control_test locomotion_unit_test locomotion_allocation_test
+  model_arm_test model_leg_test model_description_test model_allocation_test servoing_test
+  grasping_test perception_test render_test render_allocation_test camera_codec_test
+  arm_controller_node_test trunk_controller_node_test detector_node_test grasp_generator_node_test
+  sim_world_test sim_node_test scenario_distribution_test driver_checks_test)
 tsan_targets=(bus_test launcher_graph_test launcher_integration_test quadsag_launch quadsag_keygen
   quadsag_heartbeat_node)
 # Script tests (missions, golden replays, packaging) need programs not built here; tests of
@@ -72,11 +81,13 @@ for step in "${steps[@]}"; do
     asan-mission) select=(-R '^e2e_grasp_bottle_ground$')
             run_step asan-mission "$clang_dir" -DCMAKE_CXX_COMPILER="$cxx" \
             -DCMAKE_C_COMPILER="$cc" -DQUADSAG_FUZZ=ON -- quadsag_run || result=1 ;;
+    asan-units) run_step asan-units "$clang_dir" -DCMAKE_CXX_COMPILER="$cxx" \
+            -DCMAKE_C_COMPILER="$cc" -DQUADSAG_FUZZ=ON -- "${asan_unit_targets[@]}" || result=1 ;;
     asan-gcc) run_step asan-gcc "$base-asan" -DQUADSAG_SANITIZE=ON \
                 -DQUADSAG_WERROR="${QUADSAG_WERROR:-OFF}" -- "${asan_targets[@]}" || result=1 ;;
     tsan) run_step tsan "$base-tsan" -DQUADSAG_SANITIZE=thread \
             -DQUADSAG_WERROR="${QUADSAG_WERROR:-OFF}" -- "${tsan_targets[@]}" || result=1 ;;
-    *) echo "sanitize: unknown step '$step' (asan, asan-mission, asan-gcc, tsan)" >&2; exit 2 ;;
+    *) echo "sanitize: unknown step '$step' (asan, asan-mission, asan-units, asan-gcc, tsan)" >&2; exit 2 ;;
   esac
 done
 exit "$result"
