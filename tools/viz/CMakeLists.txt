@@ -7,9 +7,10 @@ add_library(quadsag_viz_lib STATIC
   src/run_log.cpp src/plot.cpp src/plots.cpp src/third_person.cpp src/video.cpp)
 target_include_directories(quadsag_viz_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(quadsag_viz_lib
-  PUBLIC quadsag::simnode quadsag::scenario quadsag::lcmtypes opencv_core opencv_imgproc
+  PUBLIC quadsag::simnode quadsag::scenario quadsag::lcmtypes quadsag::camera_codec
+         opencv_core opencv_imgproc
          opencv_imgcodecs opencv_videoio
-  PRIVATE quadsag::bus quadsag::camera_codec quadsag_warnings)
+  PRIVATE quadsag::bus quadsag_warnings)
 set_target_properties(quadsag_viz_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 quadsag_add_executable(quadsag_viz SOURCES main.cpp DEPS quadsag_viz_lib)

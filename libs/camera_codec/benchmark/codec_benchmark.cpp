@@ -38,17 +38,10 @@ camera_frame_t Frame(int w, int h) {
   return f;
 }
 
-EncodeOptions Compressed() {
-  EncodeOptions o;
-  o.color = "jpeg";
-  o.depth = "png";
-  return o;
-}
-
 void BM_Encode(benchmark::State& state) {
   const camera_frame_t raw =
       Frame(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  const EncodeOptions o = Compressed();
+  const EncodeOptions o = EncodeOptions::JpegAndPng();
   camera_frame_t wire;
   std::string why;
   for (auto _ : state) {
@@ -68,7 +61,7 @@ void BM_Decode(benchmark::State& state) {
       Frame(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   camera_frame_t wire;
   std::string why;
-  if (!EncodeFrame(raw, Compressed(), &wire, &why)) {
+  if (!EncodeFrame(raw, EncodeOptions::JpegAndPng(), &wire, &why)) {
     state.SkipWithError(why.c_str());
     return;
   }

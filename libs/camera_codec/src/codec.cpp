@@ -62,6 +62,13 @@ bool DecodeInto(const std::vector<uint8_t>& file, int flags, cv::Mat* scratch, c
 
 }  // namespace
 
+EncodeOptions EncodeOptions::JpegAndPng() {
+  EncodeOptions o;
+  o.color = "jpeg";
+  o.depth = "png";
+  return o;
+}
+
 bool EncodeOptions::IsValid(std::string* error) const {
   if (color != "raw" && color != "jpeg")
     return Fail(error, "color: '" + color + "' is not one of raw, jpeg");

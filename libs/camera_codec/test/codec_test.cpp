@@ -45,18 +45,11 @@ camera_frame_t SceneFrame(int w = 424, int h = 240) {
   return f;
 }
 
-EncodeOptions Compressed() {
-  EncodeOptions o;
-  o.color = "jpeg";
-  o.depth = "png";
-  return o;
-}
-
 TEST(CameraCodec, CompressedFramesPassTheBusValidatorAndDecodeBack) {
   const camera_frame_t raw = SceneFrame();
   camera_frame_t wire;
   std::string why;
-  ASSERT_TRUE(EncodeFrame(raw, Compressed(), &wire, &why)) << why;
+  ASSERT_TRUE(EncodeFrame(raw, EncodeOptions::JpegAndPng(), &wire, &why)) << why;
   EXPECT_EQ(wire.color_encoding, int{camera_frame_t::COLOR_JPEG});
   EXPECT_EQ(wire.depth_encoding, int{camera_frame_t::DEPTH_PNG_U16_MM});
   EXPECT_EQ(wire.color_size, static_cast<int32_t>(wire.color.size()));
@@ -104,29 +97,29 @@ TEST(CameraCodec, RawFramesPassThroughWithoutACopy) {
 
 TEST(CameraCodec, BadOptionsAndFramesAreRefusedWithTheReason) {
   std::string why;
-  EncodeOptions o = Compressed();
+  EncodeOptions o = EncodeOptions::JpegAndPng();
   o.jpeg_quality = 0;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_EQ(why, "jpeg_quality: 0 is outside [1, 100]");
-  o = Compressed();
+  o = EncodeOptions::JpegAndPng();
   o.color = "webp";
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_EQ(why, "color: 'webp' is not one of raw, jpeg");
 
   camera_frame_t raw = SceneFrame(64, 48), out;
   raw.color.pop_back();
-  EXPECT_FALSE(EncodeFrame(raw, Compressed(), &out, &why));
+  EXPECT_FALSE(EncodeFrame(raw, EncodeOptions::JpegAndPng(), &out, &why));
   EXPECT_EQ(why, "colour bytes do not match width * height * 3 of color_intrinsics");
   camera_frame_t wire;
-  ASSERT_TRUE(EncodeFrame(SceneFrame(64, 48), Compressed(), &wire, &why)) << why;
-  EXPECT_FALSE(EncodeFrame(wire, Compressed(), &out, &why));  // encoded twice
+  ASSERT_TRUE(EncodeFrame(SceneFrame(64, 48), EncodeOptions::JpegAndPng(), &wire, &why)) << why;
+  EXPECT_FALSE(EncodeFrame(wire, EncodeOptions::JpegAndPng(), &out, &why));  // encoded twice
   EXPECT_EQ(why, "colour encoding 2 is not raw");
 }
 
 TEST(CameraCodec, AFrameWhoseImagesDisagreeWithItsIntrinsicsIsNotDecoded) {
   camera_frame_t wire;
   std::string why;
-  ASSERT_TRUE(EncodeFrame(SceneFrame(64, 48), Compressed(), &wire, &why)) << why;
+  ASSERT_TRUE(EncodeFrame(SceneFrame(64, 48), EncodeOptions::JpegAndPng(), &wire, &why)) << why;
   FrameDecoder decoder;
 
   camera_frame_t bad = wire;

@@ -121,9 +121,7 @@ TEST_F(DetectorNodeTest, BgrFramesAreDetectedToo) {
 // JPEG colour and PNG depth (sim/DRIVER_CONTRACT.md "Camera encodings"): the same detection,
 // the same depth (PNG is lossless); a frame that does not decode is a counted reject.
 TEST_F(DetectorNodeTest, CompressedFramesAreDecodedAndDetectedTheSame) {
-  camera_codec::EncodeOptions compressed;
-  compressed.color = "jpeg";
-  compressed.depth = "png";
+  const auto compressed = camera_codec::EncodeOptions::JpegAndPng();
   camera_frame_t wire;
   std::string why;
   ASSERT_TRUE(camera_codec::EncodeFrame(BottleFrame(5), compressed, &wire, &why)) << why;

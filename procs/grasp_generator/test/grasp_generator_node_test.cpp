@@ -121,9 +121,7 @@ TEST_F(GraspGeneratorNodeTest, ACompressedFrameGivesTheGraspsOfTheRawOne) {
   const grasp_candidates_t from_raw = replies_->latest();
   ASSERT_TRUE(from_raw.success) << from_raw.failure_reason;
 
-  camera_codec::EncodeOptions compressed;
-  compressed.color = "jpeg";
-  compressed.depth = "png";
+  const auto compressed = camera_codec::EncodeOptions::JpegAndPng();
   camera_frame_t wire;
   std::string why;
   scene_.frame.utime += 66'000;

@@ -7,8 +7,6 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "quadsag/camera_codec/codec.hpp"
-
 namespace quadsag::viz {
 namespace {
 
@@ -98,10 +96,10 @@ std::string ResolveScenario(const std::string& option, const std::string& log_pa
   return "";
 }
 
-cv::Mat CameraFrameToBgr(const camera_frame_t& wire, std::string* error) {
-  camera_codec::FrameDecoder decoder;  // a compressed frame (JPEG, PNG) to raw pixels
+cv::Mat CameraFrameToBgr(const camera_frame_t& wire, camera_codec::FrameDecoder* decoder,
+                         std::string* error) {
   std::string why;
-  const camera_frame_t* raw = decoder.Raw(wire, &why);
+  const camera_frame_t* raw = decoder->Raw(wire, &why);
   if (raw == nullptr) {
     *error = "CAMERA frame " + std::to_string(wire.frame_id) + ": " + why;
     return {};
@@ -299,6 +297,7 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
   cv::Mat wrist, third, composed(size, CV_8UC3);
   std::string why;
   int bad_frames = 0;
+  camera_codec::FrameDecoder decoder;  // compressed frames to raw, its workspace reused
   for (int k = 0; k < frames; ++k) {
     const double t = t0 + k / opt.fps;
     const int64_t utime = static_cast<int64_t>(std::llround(t * 1e6));
@@ -308,7 +307,7 @@ bool MakeVideo(const RunLog& log, const VideoOptions& opt, VideoReport* report,
       loaded_camera = ci;
       const CameraIndexEntry& e = log.camera[static_cast<size_t>(ci)];
       cv::Mat bgr;
-      if (reader.Read(e, &frame, &why)) bgr = CameraFrameToBgr(frame, &why);
+      if (reader.Read(e, &frame, &why)) bgr = CameraFrameToBgr(frame, &decoder, &why);
       if (bgr.empty()) {
         if (bad_frames++ == 0) note("WARNING: " + why);
         wrist = MessagePanel(wrist_w, out_h, "unreadable camera frame");

@@ -17,6 +17,8 @@ struct EncodeOptions {
   std::string depth = "raw";  // raw | png
   int png_level = 1;          // zlib level 0-9: 1 is fast and already most of the gain
 
+  static EncodeOptions JpegAndPng();  // both images compressed, the other fields as above
+
   bool IsValid(std::string* error) const;
 };
 

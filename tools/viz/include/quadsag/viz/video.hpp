@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "quadsag/camera_codec/codec.hpp"
 #include "quadsag/camera_frame_t.hpp"
 #include "quadsag/viz/run_log.hpp"
 #include "quadsag/viz/third_person.hpp"
@@ -44,7 +45,9 @@ std::string ResolveScenario(const std::string& option, const std::string& log_pa
                             std::string* note);
 
 // The frame's colour image as 8-bit BGR, or an empty Mat with *error set when it is malformed.
-cv::Mat CameraFrameToBgr(const camera_frame_t& frame, std::string* error);
+// `decoder` turns a compressed frame raw; a video keeps one for all its frames.
+cv::Mat CameraFrameToBgr(const camera_frame_t& frame, camera_codec::FrameDecoder* decoder,
+                         std::string* error);
 
 // What is drawn on the wrist image. `scale` maps detection pixels to image pixels.
 struct WristOverlay {
